@@ -1,0 +1,1 @@
+"""Command line: options → one pipeline call → output file → exit code."""

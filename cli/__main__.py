@@ -1,0 +1,3 @@
+from auvmodel.cli.main import main
+
+main()

@@ -1,0 +1,60 @@
+"""The ``auvmodel`` command group.
+
+Commands are imported only when they run (or show their own help), so ``auvmodel --help``
+loads click alone — no numpy, scipy or pandas.  Exit codes: 0 success, 1 bad input, 2 usage.
+"""
+from __future__ import annotations
+
+import importlib
+import sys
+
+import click
+
+# name → (module, function, one-line help); the help is here so that listing needs no import
+COMMANDS = {
+    "fit-damping": ("auvmodel.cli.fit_damping", "fit_damping",
+                    "Fit quadratic damping to CFD or experiment sweeps; merge into a spec."),
+    "merge": ("auvmodel.cli.merge", "merge",
+              "Re-merge the damping sources of a spec into nominal models."),
+    "history": ("auvmodel.cli.history", "history",
+                "Converged value of one run's monitor history."),
+    "formats": ("auvmodel.cli.formats", "formats", "List the input formats auvmodel reads."),
+}
+
+
+class LazyGroup(click.Group):
+    def list_commands(self, ctx):
+        return list(COMMANDS)
+
+    def get_command(self, ctx, name):
+        if name not in COMMANDS:
+            return None
+        module, attr, _ = COMMANDS[name]
+        return getattr(importlib.import_module(module), attr)
+
+    def format_commands(self, ctx, formatter):
+        rows = [(name, help_) for name, (_, _, help_) in COMMANDS.items()]
+        with formatter.section("Commands"):
+            formatter.write_dl(rows)
+
+
+@click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(package_name="auvmodel", prog_name="auvmodel")
+def cli():
+    """Control-oriented models of underwater vehicles from CFD, panel-code and pool data.
+
+    Units are SI; the frame is Fossen's body frame (x forward, y starboard, z down);
+    damping is stored as positive D entries, tau = -(D_L + D_Q|nu|) nu.
+    """
+
+
+def main(argv=None) -> None:
+    try:
+        cli.main(args=argv, prog_name="auvmodel", standalone_mode=True)
+    except SystemExit:
+        raise
+    sys.exit(0)
+
+
+if __name__ == "__main__":
+    main()

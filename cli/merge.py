@@ -1,0 +1,28 @@
+"""``auvmodel merge``."""
+from __future__ import annotations
+
+import click
+
+from .common import DOF_CHOICE, command_line, guarded, parse_weights, write_spec_output
+
+
+@click.command("merge")
+@click.argument("spec_path", metavar="SPEC", type=click.Path(exists=True, dir_okay=False))
+@click.option("--dof", type=DOF_CHOICE, multiple=True, help="Only these DOFs.")
+@click.option("--weights", multiple=True, metavar="NAME=W",
+              help="Weight of a source in the mean (default 1). Repeatable.")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
+              help="Write the merged spec here (may be SPEC itself).")
+@click.option("-q", "--quiet", is_flag=True, help="No report on stderr.")
+@guarded
+def merge(spec_path, dof, weights, out, quiet):
+    """Re-merge the damping sources of SPEC (nominal = weighted mean, margins = spread)."""
+    from auvmodel.pipeline import spec as specs
+    from auvmodel.pipeline.damping import merge_spec
+    from auvmodel.pipeline.report import damping_report
+
+    spec = merge_spec(specs.load(spec_path), list(dof) or None, parse_weights(weights),
+                      command_line())
+    write_spec_output(specs.dump(spec), out)
+    if not quiet:
+        click.echo(damping_report(spec, list(dof) or None), err=True, nl=False)

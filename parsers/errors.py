@@ -1,0 +1,79 @@
+"""Error and warning types shared by every layer.
+
+Every bad-input error derives from :class:`AuvModelError`; the CLI catches that one class
+and exits 1, so a new error type can never leak as a traceback.  Each subclass also derives
+from the builtin it resembles (``ParseError`` is a ``ValueError``) so that library users can
+catch what they already know.  All fields go to ``super().__init__`` so that errors pickle
+across process boundaries (batch runs use process pools).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+
+class AuvModelError(Exception):
+    """Base of every bad-input error: ``path:line: what is wrong; what to do``."""
+
+    def __init__(self, message: str, path: str | Path | None = None, line: int | None = None,
+                 text: str | None = None, hint: str | None = None):
+        super().__init__(message, path, line, text, hint)
+        self.message = message
+        self.path = None if path is None else str(path)
+        self.line = line
+        self.text = text
+        self.hint = hint
+
+    def __str__(self) -> str:
+        where = ""
+        if self.path is not None:
+            where = f"{self.path}:{self.line}: " if self.line is not None else f"{self.path}: "
+        msg = f"{where}{self.message}"
+        if self.hint:
+            msg += f"; {self.hint}"
+        if self.text is not None:
+            msg += f"\n    {self.text.rstrip()}"
+        return msg
+
+
+class ParseError(AuvModelError, ValueError):
+    """A file could not be read as the format it claims to be."""
+
+
+class FormatDetectionError(AuvModelError, ValueError):
+    """No registered format (or more than one) matches a file."""
+
+
+class UnitError(AuvModelError, ValueError):
+    """A unit is unknown, missing, or of the wrong dimension."""
+
+
+class ConventionError(AuvModelError, ValueError):
+    """Signs, axes, reference points or densities disagree and cannot be converted."""
+
+
+class FitError(AuvModelError, ValueError):
+    """The data cannot support the requested fit (too few points, wrong signs, ...)."""
+
+
+class ConvergenceError(AuvModelError, ValueError):
+    """A CFD run has not converged and was not forced."""
+
+
+class SpecError(AuvModelError, ValueError):
+    """A vehicle spec is malformed or inconsistent."""
+
+
+class AuvModelWarning(UserWarning):
+    """Base of the numerical doubts the tool reports without stopping."""
+
+
+class FitWarning(AuvModelWarning):
+    """A fit is questionable: a dropped term, directions that disagree, few points."""
+
+
+class ConvergenceWarning(AuvModelWarning):
+    """A run was used although a convergence check did not pass (forced or flagged)."""
+
+
+class AssumptionWarning(AuvModelWarning):
+    """A value was assumed because the input did not state it; it is recorded in provenance."""

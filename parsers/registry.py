@@ -1,0 +1,99 @@
+"""The parser registry: one record per format, detection by option, suffix, then sniffing.
+
+Each format module registers itself at import time (meshio's ``register_format`` pattern).
+Detection never tries every reader and swallows failures: an explicit ``--format`` wins,
+then a suffix that only one format claims, then the sniffers of the candidates (which read
+only the first few KB); anything else is an error that lists the known formats.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+from .errors import FormatDetectionError
+from .textfile import head_lines
+
+Sniffer = Callable[[list[str]], float]
+
+
+@dataclass(frozen=True)
+class Format:
+    name: str
+    suffixes: tuple[str, ...]
+    reader: Callable[..., Any]
+    sniffer: Sniffer | None
+    description: str
+    family: str              # "table", "residuals", "sweep-file", "published-fit", ...
+
+
+_FORMATS: dict[str, Format] = {}
+
+
+def register_format(name: str, suffixes: tuple[str, ...], reader: Callable[..., Any],
+                    sniffer: Sniffer | None = None, *, description: str, family: str) -> None:
+    if name in _FORMATS:
+        raise RuntimeError(f"format {name!r} registered twice")
+    _FORMATS[name] = Format(name, tuple(s.lower() for s in suffixes), reader, sniffer,
+                            description, family)
+
+
+def formats() -> dict[str, Format]:
+    _load_all()
+    return dict(_FORMATS)
+
+
+def get_format(name: str) -> Format:
+    _load_all()
+    try:
+        return _FORMATS[name]
+    except KeyError:
+        raise FormatDetectionError(f"unknown format '{name}'",
+                                   hint=f"known formats: {', '.join(sorted(_FORMATS))}") from None
+
+
+def detect(path: str | Path, families: tuple[str, ...] | None = None) -> Format:
+    """The format of a file: unique suffix, else the best-scoring sniffer, else an error.
+
+    Sniffers of the formats that claim the suffix are asked first; when none of them
+    recognises the content, every format is asked (users name Fluent report files ``.csv``).
+    """
+    _load_all()
+    pool = [f for f in _FORMATS.values() if families is None or f.family in families]
+    suffix = Path(path).suffix.lower()
+    by_suffix = [f for f in pool if suffix and suffix in f.suffixes]
+    if len(by_suffix) == 1 and by_suffix[0].sniffer is None:
+        return by_suffix[0]
+    lines = head_lines(path)
+    if not any(line.strip() for line in lines):
+        raise FormatDetectionError("the file is empty", path, 1,
+                                   hint="re-export it from the solver")
+    for candidates in (by_suffix, pool):
+        scored = sorted(((f.sniffer(lines), f.name) for f in candidates if f.sniffer),
+                        reverse=True)
+        if not scored or scored[0][0] <= 0:
+            continue
+        tied = [name for score, name in scored if score == scored[0][0]]
+        if len(tied) > 1:
+            raise FormatDetectionError(f"the file could be any of {', '.join(tied)}", path,
+                                       hint="name one with --format")
+        return _FORMATS[tied[0]]
+    raise FormatDetectionError(
+        "no known format matches this file", path, 1, text=lines[0],
+        hint=f"name one with --format: {', '.join(sorted(f.name for f in pool))}")
+
+
+def read(path: str | Path, format: str | None = None, families: tuple[str, ...] | None = None,
+         **options) -> Any:
+    """Read a file with its detected (or the named) format."""
+    fmt = get_format(format) if format else detect(path, families)
+    if families is not None and fmt.family not in families:
+        raise FormatDetectionError(f"format '{fmt.name}' holds {fmt.family}, not "
+                                   f"{' or '.join(families)}", path)
+    return fmt.reader(path, **options)
+
+
+def _load_all() -> None:
+    # Importing the format modules registers them; kept here so that `import
+    # auvmodel.parsers.registry` alone gives the full registry.
+    from . import dialects, fluent_transcript, published_fit, sweepfile  # noqa: F401

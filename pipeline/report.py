@@ -1,0 +1,63 @@
+"""Plain-text damping report (what ``fit-damping`` and ``merge`` show a person)."""
+from __future__ import annotations
+
+
+def _num(v, fmt=".4g") -> str:
+    return "-" if v is None else format(v, fmt)
+
+
+def _coef_text(c: dict) -> str:
+    if c["state"] == "dropped":
+        return f"dropped (LS {_num(c.get('unconstrained'))})"
+    if c["state"] == "excluded":
+        return "not in model"
+    text = _num(c["value"], ".6g")
+    if c.get("ci95"):
+        lo, hi = c["ci95"]
+        text += f" ± {_num(c.get('stderr'), '.3g')} [{lo:.4g}, {hi:.4g}]"
+    return text
+
+
+def damping_report(spec: dict, dofs: list[str] | None = None) -> str:
+    """Coefficients, RMSE, intervals and residuals per source; nominal and margins per DOF."""
+    out = []
+    for dof, entry in spec["damping"].items():
+        if dofs and dof not in dofs:
+            continue
+        out.append(f"{dof}")
+        for name, src in entry["sources"].items():
+            dirs = src.get("directions") or {}
+            if not dirs:
+                sym = src["symmetric"]
+                out.append(f"  {name} ({src.get('kind')}, {src.get('model')}): linear "
+                           f"{sym['linear']:.6g}, quadratic {sym['quadratic']:.6g}")
+            for key, d in dirs.items():
+                out.append(f"  {name} {key} ({src.get('kind')}, {d.get('model', src.get('model'))})")
+                out.append(f"    linear    {_coef_text(d['linear'])}")
+                out.append(f"    quadratic {_coef_text(d['quadratic'])}")
+                if "n_points" in d:
+                    out.append(f"    RMSE {_num(d['rmse'])} (sqrt(SSE/(n-p)), n = "
+                               f"{d['n_observations']} with the zero point, p = {d['p']}); "
+                               f"RMS residual {_num(d['rms'])}; valid for |v| up to "
+                               f"{d['speed_range'][1]:.4g}")
+                    res = ", ".join(f"{p['speed']:.3g}: {p['residual']:+.3g}"
+                                    for p in d.get("points", []))
+                    out.append(f"    residuals  {res}")
+                elif d.get("rmse") is not None:
+                    out.append(f"    RMSE {_num(d['rmse'])} (published)")
+        nom, margin = entry.get("nominal"), entry.get("margin") or {}
+        if nom:
+            out.append(f"  nominal: linear {nom['linear']:.6g}, quadratic {nom['quadratic']:.6g}"
+                       f"  ({margin.get('n_sources')} source(s))")
+            for term in ("linear", "quadratic"):
+                m = margin.get(term) or {}
+                if m:
+                    lo, hi = m["interval"]
+                    out.append(f"    {term:9s} interval [{lo:.4g}, {hi:.4g}], margin "
+                               f"{_num(m.get('percent'), '.3g')} %")
+            if margin.get("force_spread_percent") is not None:
+                out.append(f"    predicted force spread up to "
+                           f"{margin['force_spread_percent']:.3g} % of nominal")
+            for note in margin.get("rho_scaling") or []:
+                out.append(f"    {note}")
+    return "\n".join(out) + "\n"
