@@ -20,9 +20,12 @@ SWEEP_KINDS: tuple[XKind, ...] = ("speed", "angular_rate")
 UnitSource = Literal["file", "file-dimensionless", "user", "si-assumed", "none"]
 
 
-def _frozen(a) -> np.ndarray:
-    arr = np.array(a, dtype=float, copy=True)
-    arr.setflags(write=False)
+def _frozen(a, dtype=float) -> np.ndarray:
+    """A read-only array; copied unless it already is a read-only array (a parser's view)."""
+    arr = np.asarray(a, dtype=dtype)
+    if arr.flags.writeable:
+        arr = arr.copy()
+        arr.setflags(write=False)
     return arr
 
 
@@ -85,9 +88,7 @@ class Table:
     meta: Mapping[str, str] = field(default_factory=dict)
 
     def __post_init__(self):
-        lines = np.array(self.row_lines, dtype=np.int64, copy=True)
-        lines.setflags(write=False)
-        object.__setattr__(self, "row_lines", lines)
+        object.__setattr__(self, "row_lines", _frozen(self.row_lines, np.int64))
 
     @property
     def is_history(self) -> bool:
@@ -213,6 +214,7 @@ class SweepFile:
     runs: tuple[SweepRun, ...]
     convergence: Mapping[str, float]
     kind: str = "cfd"
+    table: str | None = None      # a sweep table instead of runs
 
 
 @dataclass(frozen=True)

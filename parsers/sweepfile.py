@@ -16,7 +16,8 @@
       - {speed: 0.1, file: surge/run_0.1ms.csv}
       - {speed: 0.2, file: surge/run_0.2ms.csv, force: true, residuals: run.trn}
 
-Paths are relative to the sweep file.
+Instead of ``runs``, ``table: FILE`` names a sweep table (one row per run) that the file's
+source name, density, units and conventions apply to.  Paths are relative to the sweep file.
 """
 from __future__ import annotations
 
@@ -30,7 +31,7 @@ from .units import lookup
 from .yamlfile import load
 
 TOP_KEYS = {"auvmodel_sweep", "source", "code", "dof", "rho", "conventions", "speed_unit",
-            "column", "units", "runs", "convergence", "kind"}
+            "column", "units", "runs", "table", "convergence", "kind"}
 RUN_KEYS = {"speed", "file", "column", "residuals", "force"}
 CONVENTION_KEYS = {"velocity", "force", "axes", "moment_point"}
 CONVERGENCE_KEYS = {"window", "rel_range", "rel_drift", "abs_tol", "scale"}
@@ -87,7 +88,10 @@ def read_sweep_file(path: str | Path, **_ignored) -> SweepFile:
     schema.version(doc, "auvmodel_sweep")
     data = schema.mapping(doc, doc.data, allowed=TOP_KEYS)
     base = Path(path).resolve().parent
-    for key in ("source", "dof", "runs"):
+    if ("runs" in data) == ("table" in data):
+        raise doc.error("a sweep file needs either 'runs' or 'table'",
+                        hint="list the run files under 'runs', or name a sweep table")
+    for key in ("source", "dof"):
         if key not in data:
             raise doc.error(f"the key '{key}' is missing", hint="see the sweep-file format "
                             "in the README")
@@ -108,10 +112,17 @@ def read_sweep_file(path: str | Path, **_ignored) -> SweepFile:
                                  allowed=CONVERGENCE_KEYS)
     convergence = {k: schema.number(doc, v, "convergence", k, positive=True)
                    for k, v in convergence.items()}
-    if not isinstance(data["runs"], list) or not data["runs"]:
+    table = None
+    if "table" in data:
+        table = (base / str(data["table"])).resolve()
+        if not table.is_file():
+            raise doc.error(f"sweep table '{data['table']}' does not exist", "table",
+                            hint="paths are relative to the sweep file")
+        table = str(table)
+    elif not isinstance(data["runs"], list) or not data["runs"]:
         raise doc.error("'runs' must be a non-empty list", "runs")
     runs = []
-    for i, run in enumerate(data["runs"]):
+    for i, run in enumerate(data.get("runs") or []):
         schema.mapping(doc, run, "runs", i, allowed=RUN_KEYS)
         if "speed" not in run or "file" not in run:
             raise doc.error("a run needs 'speed' and 'file'", "runs", i)
@@ -127,7 +138,7 @@ def read_sweep_file(path: str | Path, **_ignored) -> SweepFile:
                              residuals, bool(run.get("force", False))))
     return SweepFile(str(path), str(data["source"]), dof, data.get("code"), rho, conventions,
                      unit.symbol, data.get("column"), {str(k): str(v) for k, v in units.items()},
-                     tuple(runs), convergence, str(data.get("kind", "cfd")))
+                     tuple(runs), convergence, str(data.get("kind", "cfd")), table)
 
 
 def _sniff(lines: list[str]) -> float:

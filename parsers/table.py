@@ -144,6 +144,7 @@ def _resolve_unit(name: str, header: str, unit_text: str | None, units: UnitsOpt
 def build_columns(headers, data: np.ndarray, splitter: Callable[[str], tuple[str, str | None]],
                   units: UnitsOption, dimensionless_when_absent: bool, path: str,
                   header_line: int) -> tuple[Column, ...]:
+    """Columns from ``data`` of shape (n_columns, n_rows), units resolved."""
     cols = []
     for i, header in enumerate(headers):
         name, unit_text = splitter(header)
@@ -153,7 +154,7 @@ def build_columns(headers, data: np.ndarray, splitter: Callable[[str], tuple[str
         if source == "user" and unit is None:
             raise UnitError(f"--units gives '{text}' for column '{name}', an unknown unit",
                             path, header_line)
-        cols.append(Column(i, header, name, text, unit, source, data[:, i]))
+        cols.append(Column(i, header, name, text, unit, source, data[i]))
     return tuple(cols)
 
 
@@ -175,29 +176,41 @@ def read_numeric_table(path: str | Path, layout: HeaderLayout, format_name: str,
     if len(lines) == 0:
         raise ParseError("the header has no data rows below it", path, layout.header_line + 1,
                          hint="the run may not have started writing; re-export it")
-    columns = build_columns(layout.headers, data, splitter, units, dimensionless_when_absent,
-                            path, layout.header_line)
+    # one contiguous, read-only array per column: the records keep views, not copies
+    by_column = np.ascontiguousarray(data.T)
+    by_column.setflags(write=False)
+    lines = np.asarray(lines, dtype=np.int64)
+    lines.setflags(write=False)
+    columns = build_columns(layout.headers, by_column, splitter, units,
+                            dimensionless_when_absent, path, layout.header_line)
     kind = x_kind or classify_x(columns[0], path, layout.header_line)
     return Table(path, format_name, columns, lines, layout.header_line, kind, dict(layout.meta))
 
 
 def _fast_path(path: str, layout: HeaderLayout, n: int):
-    """pandas' C parser; ``None`` when anything looks off, so that the re-scan decides."""
+    """pandas' C parser; ``None`` when anything looks off, so that the re-scan decides.
+
+    Blank lines are kept as rows (``skip_blank_lines=False``) so that row i is file line
+    ``data_start + 1 + i``; a blank line in the middle, a short (truncated) row or a literal
+    NaN all show up as NaN and send the file to the line-by-line re-scan.
+    """
     import pandas as pd
     try:
-        raw = read_bytes(path)
         frame = pd.read_csv(path, sep=r"\s+" if layout.sep == "ws" else layout.sep,
                             header=None, skiprows=layout.data_start, dtype=np.float64,
-                            engine="c", encoding="utf-8-sig", skip_blank_lines=True,
+                            engine="c", encoding="utf-8-sig", skip_blank_lines=False,
                             names=range(n))
     except Exception:            # any failure: the line-by-line scan gives the real cause
         return None, None
-    data = frame.to_numpy(dtype=np.float64)
-    # Blank lines in the middle would shift rows against file lines; truncated rows are
-    # filled with NaN by pandas: either case goes to the re-scan.
-    n_lines = raw.rstrip(b"\r\n\t ").count(b"\n") + 1     # up to the last non-blank line
-    if data.shape != (n_lines - layout.data_start, n) or np.isnan(data).any():
-        return None, None
+    data = frame.to_numpy(dtype=np.float64, copy=False)
+    nan_rows = np.isnan(data).any(axis=1)
+    if nan_rows.any():
+        last = len(data)
+        while last and np.isnan(data[last - 1]).all():
+            last -= 1                                      # blank lines at the end
+        if nan_rows[:last].any():
+            return None, None
+        data = data[:last]
     lines = np.arange(layout.data_start + 1, layout.data_start + 1 + data.shape[0])
     return data, lines
 

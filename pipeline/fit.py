@@ -105,13 +105,15 @@ def fit_direction(v: np.ndarray, r: np.ndarray, direction: int, model: Model = "
     v, r = np.abs(np.asarray(v, float)), np.abs(np.asarray(r, float)) * np.sign(
         np.asarray(r, float) * np.asarray(v, float) + (np.asarray(v) == 0))
     if model == "auto":
-        fits = [fit_direction(v, r, direction, m, where, dof, source) for m in
-                ("linear", "quadratic", "both")]
+        with warnings.catch_warnings():          # only the chosen model's doubts are news
+            warnings.simplefilter("ignore", FitWarning)
+            fits = [fit_direction(v, r, direction, m, where, dof, source) for m in
+                    ("linear", "quadratic", "both")]
         fits = [f for f in fits if np.isfinite(f.rmse)]
         if not fits:
             raise FitError(f"{dof}: too few points for any model")
         best = min(fits, key=lambda f: (round(f.rmse, 12), f.p))
-        return best
+        return fit_direction(v, r, direction, best.model, where, dof, source)
     n_real = len(v)
     n_obs = n_real + (0 if np.any(v == 0) else 1)
     full, ols, cols, resid = _fit_once(v, r, model)
@@ -132,8 +134,9 @@ def fit_direction(v: np.ndarray, r: np.ndarray, direction: int, model: Model = "
         elif full[k] <= 0:
             unc = float(ols[cols.index(k)])
             coefs.append(Coefficient(0.0, "dropped", unconstrained=unc))
+            why = "a negative damping" if unc < 0 else "no better than zero"
             warnings.warn(f"{source} {dof}: {term} term dropped: unconstrained least squares "
-                          f"gives {unc:.4g}, a negative damping", FitWarning, stacklevel=2)
+                          f"gives {unc:.4g}, {why}", FitWarning, stacklevel=2)
         else:
             se = ci = None
             if cov is not None:

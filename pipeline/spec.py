@@ -85,15 +85,22 @@ def _is_scalar(v) -> bool:
     return v is None or isinstance(v, (str, int, float, bool))
 
 
+def _is_short(v) -> bool:
+    """A value that reads well inside a flow collection: a number or a short word."""
+    return v is None or isinstance(v, (int, float, bool)) or (isinstance(v, str) and len(v) <= 24)
+
+
 def _repr_list(dumper, data):
-    flow = all(_is_scalar(v) for v in data)
+    flow = all(_is_short(v) for v in data)
     return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=flow)
 
 
 def _repr_dict(dumper, data):
-    flow = (len(data) <= 6 and all(_is_scalar(v) or (isinstance(v, list) and all(
-        _is_scalar(x) for x in v)) for v in data.values())
-        and sum(len(str(k)) + len(str(v)) for k, v in data.items()) < 110)
+    # small mappings of numbers (nominal, intervals, points) on one line; the rest as blocks
+    flow = {"speed", "force", "residual"} <= set(data) or (len(data) <= 6 and all(_is_short(v) or (isinstance(v, list) and len(v) <= 3
+                                                    and all(_is_short(x) for x in v))
+                                   for v in data.values())
+            and sum(len(str(k)) + len(str(v)) for k, v in data.items()) < 110)
     return dumper.represent_mapping("tag:yaml.org,2002:map", data.items(), flow_style=flow)
 
 

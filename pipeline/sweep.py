@@ -11,7 +11,7 @@ from __future__ import annotations
 import hashlib
 import re
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -241,6 +241,12 @@ def run_value(table: Table, column, criteria: Criteria, force: bool = False,
 def sweep_from_file(sweep: SweepFile, criteria: Criteria | None = None, units=None,
                     force: bool = False, min_points: int = 2) -> DragSweep:
     """A sweep file: one monitor history (or report table) per run → the DOF's sweep."""
+    if sweep.table is not None:
+        unit_opt = units if units is not None else (dict(sweep.units) or None)
+        table = registry.read(sweep.table, families=("table",), units=unit_opt)
+        result = sweep_from_table(table, sweep.dof, sweep.source, sweep.conventions,
+                                  sweep.column, sweep.kind, sweep.rho, sweep.code, min_points)
+        return replace(result, inputs=(InputFile.of(sweep.path, "sweep-file"),) + result.inputs)
     crit = criteria or Criteria(**{k: (int(v) if k == "window" else v)
                                    for k, v in sweep.convergence.items()})
     merged_units = dict(sweep.units)

@@ -433,6 +433,21 @@ def make_ciscrea() -> list[tuple]:
     rows += [f"{java_double(float(r))},{java_double(float(m))}"
              for r, m in zip(YAW_RATES, YAW_MOMENT)]
     write(base / "starccm" / "yaw_plot.csv", "\n".join(rows) + "\n")
+    write(base / "starccm" / "yaw.yaml", "\n".join([
+        "# auvmodel sweep file: STAR-CCM+ yaw sweep of CISCREA (seed 000 Table 7), one table",
+        "auvmodel_sweep: 1",
+        "source: starccm",
+        "code: STAR-CCM+ (moving reference frame)",
+        "dof: yaw",
+        f"rho: {RHO}            # kg/m^3, fluid density used in the CFD",
+        "conventions:",
+        "  velocity: body       # the body's rotation rate in the moving reference frame",
+        "  force: resisting     # the plot shows the moment resisting the rotation",
+        "  axes: FRD            # CFD x forward, y starboard, z down",
+        "  moment_point: [0.0, 0.0, 0.0]   # m, the rotation axis through the body origin",
+        "speed_unit: rad/s",
+        "table: yaw_plot.csv   # a sweep table: one row per run",
+    ]) + "\n")
 
     # --- ANSYS CFX: cfx5mondata surge histories + CFD-Post sway/heave -------
     runs = []
@@ -610,6 +625,7 @@ is ≤ 0.05 %.
 | `starccm/heave/run_<v>ms.csv` | same, `"Iteration","Fz Monitor: Force (N)"` | Table 7 CCM+ heave |
 | `starccm/{{surge,sway,heave}}.yaml` | sweep files (speed → run file, column, conventions, rho) | Table 7 speeds |
 | `starccm/yaw_plot.csv` | STAR-CCM+ XY-plot export, one row per run: `"Angular Velocity (rad/s)","Yaw Moment Monitor: Moment (N-m)"` | Table 7 CCM+ yaw, exact |
+| `starccm/yaw.yaml` | sweep file pointing at `yaw_plot.csv` (`table:`), with its source name, rho and conventions | — |
 | `cfx/surge/run_<v>ms.csv` | `cfx5mondata` CSV (quoted headers with commas and doubled quotes; `%.8e` numbers); 2nd column drag, 3rd a pressure probe (synthetic, ~101325 Pa) | Table 7 CFX surge |
 | `cfx/surge.yaml` | sweep file, `column: Drag X` | Table 7 speeds |
 | `cfx/post_sway_heave.csv` | CFD-Post table (`[Name]`/`[Data]`, `", "` delimiter, `[ m s^-1 ]` units) | Table 7 CFX sway and heave, exact |

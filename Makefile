@@ -1,0 +1,44 @@
+# auvmodel — set-up, demo, tests and benchmarks.  Every target creates the virtual
+# environment it needs (.venv) and installs the project with all its extras.
+PYTHON ?= python3
+VENV   ?= .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+OUT    ?= demo-out
+CIS    := fixtures/ciscrea
+
+.PHONY: demo test bench fixtures goldens clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip "setuptools>=64" wheel
+	$(PY) -m pip install --quiet -e ".[test,plot]"
+	@touch $(STAMP)
+
+# The main job on the bundled example: the CISCREA damping model of seed 000, from the
+# STAR-CCM+ sweeps (monitor histories and an XY plot) and the published CFX and pool fits.
+demo: $(STAMP)
+	@mkdir -p $(OUT)
+	rm -f $(OUT)/ciscrea.yaml
+	$(VENV)/bin/auvmodel fit-damping $(CIS)/starccm/surge.yaml $(CIS)/starccm/sway.yaml \
+	    $(CIS)/starccm/heave.yaml $(CIS)/starccm/yaw.yaml \
+	    $(CIS)/published/cfx_table8.yaml $(CIS)/published/experiment_table9.yaml \
+	    --vehicle CISCREA -o $(OUT)/ciscrea.yaml --plot $(OUT)/ciscrea.png
+	@echo "spec: $(OUT)/ciscrea.yaml  plot: $(OUT)/ciscrea.png"
+
+test: $(STAMP)
+	$(PY) -m pytest
+
+bench: $(STAMP)
+	$(PY) benchmarks/bench_parse.py
+	$(PY) benchmarks/bench_help.py
+
+# Regenerate the CISCREA and bad-input fixtures (deterministic) and the exact-text goldens.
+fixtures: $(STAMP)
+	$(PY) tools/make_fixtures.py
+
+goldens: $(STAMP)
+	$(PY) tools/make_goldens.py
+
+clean:
+	rm -rf $(VENV) $(OUT) bench-out build *.egg-info .pytest_cache
