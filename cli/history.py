@@ -18,10 +18,12 @@ from .common import guarded, parse_units
 @click.option("--scale", type=float, help="Below this |mean| the absolute tolerance applies.")
 @click.option("--periods", type=int, default=3, show_default=True,
               help="Whole periods averaged in an oscillating transient history.")
+@click.option("--time-window", nargs=2, type=float, metavar="T0 T1",
+              help="Mean over this time window [s] (transient histories).")
 @click.option("--force-unconverged", is_flag=True, help="Report a value even if not converged.")
 @guarded
 def history(file, column, format_, units, window, flat_tol, drift_tol, abs_tol, scale, periods,
-            force_unconverged):
+            time_window, force_unconverged):
     """Converged value of a monitor history (YAML on stdout; exit 1 if not converged)."""
     import yaml
 
@@ -30,5 +32,5 @@ def history(file, column, format_, units, window, flat_tol, drift_tol, abs_tol, 
 
     values = history_values(file, column, format_, parse_units(units),
                             Criteria(window, flat_tol / 100, drift_tol / 100, abs_tol, scale),
-                            periods, force_unconverged)
+                            periods, force_unconverged, time_window)
     click.echo(yaml.safe_dump(values, sort_keys=False), nl=False)

@@ -250,10 +250,15 @@ def _plain_sep(header: str) -> str:
 
 def _plain_sniff(lines: list[str]) -> float:
     i = _plain_header_index(lines)
-    if i < 0 or i + 1 >= len(lines):
-        return 0.1 if i >= 0 else 0.0
+    if i < 0:
+        return 0.0
     sep = _plain_sep(lines[i])
-    return 0.3 if sep != "ws" and _is_numeric_row(lines[i + 1], sep) else 0.1
+    if sep == "ws":
+        return 0.0
+    if i + 1 >= len(lines) or not lines[i + 1].strip():
+        return 0.05                 # a header alone: let the reader say there is no data
+    row = lines[i + 1].replace(",", ".") if sep == ";" else lines[i + 1]
+    return 0.3 if _is_numeric_row(row, sep) else 0.0
 
 
 def _plain_layout(lines: list[str], path: str) -> HeaderLayout:
@@ -264,7 +269,8 @@ def _plain_layout(lines: list[str], path: str) -> HeaderLayout:
     headers = tuple(f.strip().strip('"') for f in (_csv_fields(lines[i], sep)
                                                    if sep != "ws" else lines[i].split()))
     decimal = "."
-    if sep == ";" and i + 1 < len(lines) and "," in lines[i + 1] and "." not in lines[i + 1]:
+    rows = [r for r in lines[i + 1:i + 50] if r.strip()]
+    if sep == ";" and any("," in r for r in rows) and not any("." in r for r in rows):
         decimal = ","                 # European Excel: semicolons and decimal commas
     return HeaderLayout(headers, i + 1, i + 1, sep, decimal=decimal)
 

@@ -70,7 +70,7 @@ def read_published_yaml(path: str | Path, **_ignored) -> PublishedFits:
                        lambda m: doc.error(m, "fits", i, "direction")),
             schema.number(doc, item.get("rmse"), "fits", i, "rmse", optional=True),
             rng, doc.line("fits", i)))
-    return PublishedFits(str(path), "published-fit-yaml", str(data.get("source", Path(path).stem)),
+    return PublishedFits(str(path), "published-fit", str(data.get("source", Path(path).stem)),
                          str(data.get("kind", "literature")), data.get("reference"),
                          schema.number(doc, data.get("rho"), "rho", positive=True,
                                        optional=True), tuple(fits))

@@ -11,7 +11,7 @@ from typing import Literal, Mapping
 
 import numpy as np
 
-from .errors import UnitError
+from .errors import ParseError, UnitError
 from .units import Dimension, Unit
 
 XKind = Literal["iteration", "time_step", "time", "speed", "angular_rate", "position"]
@@ -39,6 +39,7 @@ class Column:
     unit: Unit | None
     unit_source: UnitSource
     values: np.ndarray
+    line: int | None = None       # file line of the header that names this column
 
     def __post_init__(self):
         object.__setattr__(self, "values", _frozen(self.values))
@@ -49,11 +50,11 @@ class Column:
         wanted = (dimension,) if isinstance(dimension, str) else dimension
         if self.unit is None:
             if self.unit_text is None:
-                raise UnitError(f"column '{self.name}' has no unit", path,
+                raise UnitError(f"column '{self.name}' has no unit", path, self.line,
                                 hint=f"give it with --units '{self.name}=UNIT' (or --units si "
                                      "when every value is already SI)")
             raise UnitError(f"column '{self.name}': unknown unit '{self.unit_text}'", path,
-                            hint="use one of m/s, knot, km/h, cm/s, ft/s, rad/s, deg/s, rpm, "
+                            self.line, hint="use one of m/s, knot, km/h, cm/s, ft/s, rad/s, deg/s, rpm, "
                                  "N, kN, lbf, kgf, N.m, lbf.ft, or override it with "
                                  f"--units '{self.name}=UNIT'")
         if wanted and self.unit.dimension is not None and self.unit.dimension not in wanted:
@@ -63,7 +64,7 @@ class Column:
                          f"--units '{self.name}=UNIT'")
             raise UnitError(f"column '{self.name}' is a {self.unit.dimension} "
                             f"({self.unit_text or 'no unit'}), expected a {' or '.join(wanted)}"
-                            + extra, path)
+                            + extra, path, self.line)
         return self.values * self.unit.factor
 
     @property
@@ -108,12 +109,12 @@ class Table:
         if len(exact) == 1:
             return exact[0]
         low = selector.lower()
-        found = [c for c in self.columns[1:] if low in c.header.lower()]
+        found = [c for c in self.columns if low in c.header.lower()]
         if len(found) == 1:
             return found[0]
         names = ", ".join(f"'{c.name}'" for c in self.columns)
         what = "matches no column" if not found else "matches several columns"
-        raise UnitError(f"'{selector}' {what}", self.path, self.header_line,
+        raise ParseError(f"'{selector}' {what}", self.path, self.header_line,
                         hint=f"the columns are {names}")
 
     def line_of_row(self, row: int) -> int:
@@ -197,6 +198,7 @@ class SweepRun:
     column: str | None = None
     residuals: str | None = None
     force: bool = False       # use the run even if its history has not converged
+    time_window: tuple[float, float] | None = None   # [s] mean over it (transient runs)
 
 
 @dataclass(frozen=True)
@@ -215,6 +217,7 @@ class SweepFile:
     convergence: Mapping[str, float]
     kind: str = "cfd"
     table: str | None = None      # a sweep table instead of runs
+    time_window: tuple[float, float] | None = None   # [s] for every transient run
 
 
 @dataclass(frozen=True)

@@ -68,11 +68,11 @@ def detect(path: str | Path, families: tuple[str, ...] | None = None) -> Format:
     if not any(line.strip() for line in lines):
         raise FormatDetectionError("the file is empty", path, 1,
                                    hint="re-export it from the solver")
-    for candidates in (by_suffix, pool):
-        scored = sorted(((f.sniffer(lines), f.name) for f in candidates if f.sniffer),
-                        reverse=True)
-        if not scored or scored[0][0] <= 0:
-            continue
+    # every sniffer is asked (users name Fluent report files .csv); a format that claims
+    # the suffix wins a tie
+    scored = sorted(((f.sniffer(lines) + (0.01 if f in by_suffix else 0.0), f.name)
+                     for f in pool if f.sniffer), reverse=True)
+    if scored and scored[0][0] > 0.01:
         tied = [name for score, name in scored if score == scored[0][0]]
         if len(tied) > 1:
             raise FormatDetectionError(f"the file could be any of {', '.join(tied)}", path,

@@ -15,6 +15,7 @@
     runs:
       - {speed: 0.1, file: surge/run_0.1ms.csv}
       - {speed: 0.2, file: surge/run_0.2ms.csv, force: true, residuals: run.trn}
+      - {speed: 0.3, file: surge/run_0.3ms.csv, time_window: [2.0, 3.0]}   # transient [s]
 
 Instead of ``runs``, ``table: FILE`` names a sweep table (one row per run) that the file's
 source name, density, units and conventions apply to.  Paths are relative to the sweep file.
@@ -31,8 +32,8 @@ from .units import lookup
 from .yamlfile import load
 
 TOP_KEYS = {"auvmodel_sweep", "source", "code", "dof", "rho", "conventions", "speed_unit",
-            "column", "units", "runs", "table", "convergence", "kind"}
-RUN_KEYS = {"speed", "file", "column", "residuals", "force"}
+            "column", "units", "runs", "table", "convergence", "kind", "time_window"}
+RUN_KEYS = {"speed", "file", "column", "residuals", "force", "time_window"}
 CONVENTION_KEYS = {"velocity", "force", "axes", "moment_point"}
 CONVERGENCE_KEYS = {"window", "rel_range", "rel_drift", "abs_tol", "scale"}
 
@@ -135,10 +136,25 @@ def read_sweep_file(path: str | Path, **_ignored) -> SweepFile:
         if residuals is not None:
             residuals = str((base / str(residuals)).resolve())
         runs.append(SweepRun(speed, str(file), doc.line("runs", i), run.get("column"),
-                             residuals, bool(run.get("force", False))))
+                             residuals, bool(run.get("force", False)),
+                             _time_window(doc, run.get("time_window"), "runs", i)))
     return SweepFile(str(path), str(data["source"]), dof, data.get("code"), rho, conventions,
                      unit.symbol, data.get("column"), {str(k): str(v) for k, v in units.items()},
-                     tuple(runs), convergence, str(data.get("kind", "cfd")), table)
+                     tuple(runs), convergence, str(data.get("kind", "cfd")), table,
+                     _time_window(doc, data.get("time_window")))
+
+
+def _time_window(doc, value, *keys):
+    """``[t_start, t_end]`` in seconds, or None."""
+    if value is None:
+        return None
+    keys = keys + ("time_window",)
+    if not isinstance(value, list) or len(value) != 2:
+        raise doc.error("time_window must be [start, end] in seconds", *keys)
+    lo, hi = (schema.number(doc, v, *keys) for v in value)
+    if hi <= lo:
+        raise doc.error("time_window must end after it starts", *keys)
+    return (lo, hi)
 
 
 def _sniff(lines: list[str]) -> float:

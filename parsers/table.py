@@ -119,14 +119,8 @@ def classify_x(column: Column, path: str, line: int) -> XKind:
                      hint="rename it (e.g. 'Iteration', 'speed (m/s)') or give --x-kind")
 
 
-def _resolve_unit(name: str, header: str, unit_text: str | None, units: UnitsOption,
+def _resolve_unit(unit_text: str | None, override: str | None, units: UnitsOption,
                   dimensionless_when_absent: bool):
-    override = None
-    if isinstance(units, Mapping):
-        for key, value in units.items():
-            if key != "*" and (key in (name, header) or key.lower() in header.lower()):
-                override = value
-                break
     if override is not None:
         if str(override).lower() == "si":
             return SI_ASSUMED, override, "si-assumed"
@@ -141,20 +135,42 @@ def _resolve_unit(name: str, header: str, unit_text: str | None, units: UnitsOpt
     return None, None, "none"
 
 
+def _overrides(names: list[str], headers, units: UnitsOption, path: str, line: int) -> dict:
+    """Which column each ``--units`` key names: its exact name or header, else the one
+    column (not the x column) whose header contains it.  A key that names nothing here is
+    left unused (one option may serve several files)."""
+    if not isinstance(units, Mapping):
+        return {}
+    out: dict[int, str] = {}
+    for key, value in units.items():
+        if key == "*":
+            continue
+        exact = [i for i, (n, h) in enumerate(zip(names, headers)) if key in (n, h)]
+        hits = exact or [i for i, h in enumerate(headers) if i > 0 and key.lower() in h.lower()]
+        if len(hits) > 1:
+            raise UnitError(f"--units key '{key}' matches several columns "
+                            f"({', '.join(headers[i] for i in hits)})", path, line,
+                            hint="give the column's full name")
+        if hits and hits[0] not in out:
+            out[hits[0]] = value
+    return out
+
+
 def build_columns(headers, data: np.ndarray, splitter: Callable[[str], tuple[str, str | None]],
                   units: UnitsOption, dimensionless_when_absent: bool, path: str,
                   header_line: int) -> tuple[Column, ...]:
     """Columns from ``data`` of shape (n_columns, n_rows), units resolved."""
     cols = []
-    for i, header in enumerate(headers):
-        name, unit_text = splitter(header)
+    split = [splitter(h) for h in headers]
+    overrides = _overrides([n for n, _ in split], list(headers), units, path, header_line)
+    for i, (header, (name, unit_text)) in enumerate(zip(headers, split)):
         # an x column without a unit is never silently dimensionless (a localised "时间")
-        unit, text, source = _resolve_unit(name, header, unit_text, units,
+        unit, text, source = _resolve_unit(unit_text, overrides.get(i), units,
                                            dimensionless_when_absent and i > 0)
         if source == "user" and unit is None:
             raise UnitError(f"--units gives '{text}' for column '{name}', an unknown unit",
                             path, header_line)
-        cols.append(Column(i, header, name, text, unit, source, data[i]))
+        cols.append(Column(i, header, name, text, unit, source, data[i], header_line))
     return tuple(cols)
 
 
@@ -191,26 +207,23 @@ def _fast_path(path: str, layout: HeaderLayout, n: int):
     """pandas' C parser; ``None`` when anything looks off, so that the re-scan decides.
 
     Blank lines are kept as rows (``skip_blank_lines=False``) so that row i is file line
-    ``data_start + 1 + i``; a blank line in the middle, a short (truncated) row or a literal
-    NaN all show up as NaN and send the file to the line-by-line re-scan.
+    ``data_start + 1 + i``; a blank line, a short (truncated) row, an extra field or a
+    literal NaN all show up as NaN and send the file to the line-by-line re-scan.
     """
     import pandas as pd
     try:
+        # one column more than the header: a row with an extra field shows there instead
+        # of pandas silently turning the first field into an index
         frame = pd.read_csv(path, sep=r"\s+" if layout.sep == "ws" else layout.sep,
                             header=None, skiprows=layout.data_start, dtype=np.float64,
                             engine="c", encoding="utf-8-sig", skip_blank_lines=False,
-                            names=range(n))
+                            names=range(n + 1))
     except Exception:            # any failure: the line-by-line scan gives the real cause
         return None, None
     data = frame.to_numpy(dtype=np.float64, copy=False)
-    nan_rows = np.isnan(data).any(axis=1)
-    if nan_rows.any():
-        last = len(data)
-        while last and np.isnan(data[last - 1]).all():
-            last -= 1                                      # blank lines at the end
-        if nan_rows[:last].any():
-            return None, None
-        data = data[:last]
+    if not np.isnan(data[:, n]).all() or np.isnan(data[:, :n]).any():
+        return None, None
+    data = data[:, :n]
     lines = np.arange(layout.data_start + 1, layout.data_start + 1 + data.shape[0])
     return data, lines
 
@@ -243,8 +256,14 @@ def _scan(path: str, text: str, layout: HeaderLayout, n: int):
         fields = _split(line, layout)
         if layout.trailing_sep and fields and not fields[-1].strip():
             fields = fields[:-1]
+        cut = index == last_index and not ends_with_newline(text)
+        if cut and len(fields) == n and not fields[-1].strip() and layout.sep != "ws":
+            raise ParseError(f"the last line is truncated (its last field is empty and the "
+                             "file has no final newline)", path, lineno, text=line,
+                             hint="the solver was probably still writing; delete the line or "
+                                  "re-export the file")
         if len(fields) != n:
-            if len(fields) < n and index == last_index and not ends_with_newline(text):
+            if len(fields) < n and cut:
                 raise ParseError(f"the last line is truncated ({len(fields)} of {n} fields, "
                                  "no final newline)", path, lineno, text=line,
                                  hint="the solver was probably still writing; delete the "

@@ -56,12 +56,9 @@ def head_lines(path: str | Path, n_bytes: int = SNIFF_BYTES) -> list[str]:
         read_bytes(path)        # raises the ParseError with the reason
         raise
     cut = len(raw) > n_bytes
-    text = decode(raw[:n_bytes], path)[0] if not cut else raw[:n_bytes].decode(
-        "utf-8-sig", errors="replace")
-    lines = text.splitlines()
-    if cut and lines:
-        lines.pop()
-    return lines
+    if cut:                       # drop the partial last line (and any split character)
+        raw = raw[:raw.rfind(b"\n", 0, n_bytes) + 1] or raw[:n_bytes]
+    return decode(raw, path)[0].splitlines()
 
 
 def numbered_lines(text: str, start: int = 0) -> Iterator[tuple[int, str]]:

@@ -101,7 +101,13 @@ def normalise(raw: str) -> str:
 def lookup(raw: str) -> Unit | None:
     """The unit for a spelling, or ``None`` when it is unknown."""
     s = normalise(raw)
-    return UNITS.get(s) or _LOOSE.get(s.lower())
+    if s in UNITS:
+        return UNITS[s]
+    # case is folded only for words (``Knot``, ``RPM``), never for two-letter symbols whose
+    # case is a prefix (Ms megasecond / ms, Mm megametre / mm)
+    if len(s) >= 3 or s.islower():
+        return _LOOSE.get(s.lower())
+    return None
 
 
 def known_units(dimension: Dimension) -> list[str]:

@@ -41,6 +41,9 @@ def _build(node: yaml.Node, key: KeyPath, lines: dict[KeyPath, int], path: str):
     if isinstance(node, yaml.MappingNode):
         out = {}
         for k_node, v_node in node.value:
+            if k_node.tag == "tag:yaml.org,2002:merge":
+                raise ParseError("YAML merge keys ('<<') are not supported", path,
+                                 k_node.start_mark.line + 1, hint="write the keys out")
             k = _scalar(k_node, path)
             if k in out:
                 raise ParseError(f"key '{k}' is given twice", path, k_node.start_mark.line + 1)
@@ -58,6 +61,9 @@ def _scalar(node: yaml.Node, path: str):
     loader = yaml.SafeLoader("")
     try:
         return loader.construct_object(node, deep=True)
+    except yaml.YAMLError as exc:
+        raise ParseError(f"not a valid YAML value: {exc}", path,
+                         node.start_mark.line + 1) from None
     finally:
         loader.dispose()
 

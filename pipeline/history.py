@@ -9,7 +9,8 @@ from .sweep import run_value
 
 
 def history_values(path: str, column: str | None, format: str | None, units,
-                   criteria: Criteria, periods: int, force: bool) -> dict:
+                   criteria: Criteria, periods: int, force: bool,
+                   time_window: tuple[float, float] | None = None) -> dict:
     """Value, uncertainty and status of each (or the named) monitor of a history."""
     table = registry.read(path, format, families=("table",), units=units)
     if not table.is_history:
@@ -21,7 +22,7 @@ def history_values(path: str, column: str | None, format: str | None, units,
     out = {"file": path, "format": table.format, "x": table.x.header, "samples": table.n_rows,
            "monitors": {}}
     for col in cols:
-        r = run_value(table, col, criteria, force, periods)
+        r = run_value(table, col, criteria, force, periods, time_window=time_window)
         out["monitors"][col.name] = {
             "value": r.value, "uncertainty": r.uncertainty, "unit": col.unit_text,
             "status": r.status, "method": r.method,

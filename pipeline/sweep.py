@@ -22,7 +22,8 @@ from auvmodel.parsers.records import (DOFS, ROTATIONAL, CfdConventions, ReportTa
                                       Table)
 from auvmodel.parsers.sweepfile import axes_matrix
 
-from .convergence import Criteria, ConvergedValue, periodic_value, residuals_status, steady_value
+from .convergence import (Criteria, ConvergedValue, periodic_value, residuals_status,
+                          steady_value, window_value)
 
 _ALIASES = {"surge": ("surge", "fx", "drag", "x"), "sway": ("sway", "fy", "y"),
             "heave": ("heave", "fz", "z"), "roll": ("roll", "mx", "k"),
@@ -160,13 +161,14 @@ def _force_dimension(dof: str) -> str:
     return "moment" if dof in ROTATIONAL else "force"
 
 
-def _finite(values, table: Table, column, rows=None) -> None:
+def _finite(values, table: Table, column) -> None:
     bad = np.flatnonzero(~np.isfinite(values))
     if len(bad):
-        i = int(bad[0]) if rows is None else int(rows[bad[0]])
+        i = int(bad[0])
         raise ParseError(f"column '{column.name}' holds a non-finite value "
                          f"({column.values[i]})", table.path, table.line_of_row(i),
-                         hint="the run diverged or the export is damaged; re-run or remove it")
+                         hint="the run diverged or the export is damaged; re-run it or cut "
+                              "the history")
 
 
 def sweep_from_table(table: Table, dof: str, source: str, conventions: CfdConventions,
@@ -208,31 +210,41 @@ def _unit_assumptions(table: Table, *cols) -> list[str]:
     return out
 
 
+def _time_axis(table: Table, required: bool) -> np.ndarray | None:
+    """The time of each sample [s]: the x column, or Fluent's trailing flow-time column."""
+    candidates = [table.x] if table.x_kind == "time" else []
+    candidates += [c for c in table.columns if "flow-time" in c.name.lower()]
+    for col in candidates:
+        if col.unit is not None or required:
+            return col.si(table.path, "time")
+    if required:
+        raise ParseError("a time window needs a time column, and this history has none",
+                         table.path, table.header_line)
+    return None
+
+
 def run_value(table: Table, column, criteria: Criteria, force: bool = False,
-              periods: int = 3, values: np.ndarray | None = None) -> ConvergedValue:
+              periods: int = 3, values: np.ndarray | None = None,
+              time_window: tuple[float, float] | None = None) -> ConvergedValue:
     """The converged value of one run's monitor history; refuses an unconverged run.
 
-    ``values`` are the column in SI when the caller has converted them.
+    Steady histories (x = iteration): the flat last window.  Transient ones (x = time or
+    time step): the mean over ``time_window`` [s] when given, else over the last whole
+    periods.  ``values`` are the column in SI when the caller has converted them.  A
+    non-finite value anywhere in the column means the run diverged: refused at its line.
     """
     y = column.values if values is None else values
-    if table.x_kind in ("time", "time_step"):
-        t = None
-        time_cols = [c for c in table.columns if "flow-time" in c.name.lower()]
-        if table.x_kind == "time" and table.x.unit is not None:
-            t = table.x.si(table.path, "time")
-        elif time_cols and time_cols[0].unit is not None:
-            t = time_cols[0].si(table.path, "time")
-        result = periodic_value(y, t, periods, criteria)
+    _finite(y, table, column)
+    if time_window is not None:
+        result = window_value(_time_axis(table, True), y, *time_window)
+    elif table.x_kind in ("time", "time_step"):
+        result = periodic_value(y, _time_axis(table, False), periods, criteria)
     else:
         result = steady_value(y, criteria)
-    if result.status == "non-finite":
-        rows = np.flatnonzero(~np.isfinite(y))
-        raise ParseError(f"column '{column.name}' holds a non-finite value", table.path,
-                         table.line_of_row(int(rows[0])), hint="the run diverged or the "
-                         "export is damaged; re-run it")
     if not result.converged and not force:
         raise ConvergenceError(f"column '{column.name}' has not converged: {result.reason}",
-                               table.path, table.line_of_row(result.first),
+                               table.path, table.line_of_row(min(result.first,
+                                                                 table.n_rows - 1)),
                                hint="run more iterations, widen the criteria, or force it "
                                     "(--force-unconverged)")
     return result
@@ -278,7 +290,8 @@ def sweep_from_file(sweep: SweepFile, criteria: Criteria | None = None, units=No
         y = col.si(data.path, _force_dimension(sweep.dof))
         assumptions += _unit_assumptions(data, col)
         try:
-            result = run_value(data, col, crit, force or run.force, values=y)
+            result = run_value(data, col, crit, force or run.force, values=y,
+                               time_window=run.time_window or sweep.time_window)
         except ConvergenceError as exc:
             records.append(RunRecord(run.file, run.speed, None, None, "not-converged", False,
                                      str(exc)))

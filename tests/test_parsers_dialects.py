@@ -126,6 +126,10 @@ def test_starccm_yaw_plot_is_an_angular_rate_sweep():
     assert_allclose(t.x.si(t.path, "angular_velocity"), np.arange(1, 9) * 0.5, rtol=1e-15)
     assert_allclose(moment.si(t.path, "moment"),
                     [0.038, 0.149, 0.338, 0.593, 0.932, 1.33, 1.792, 2.381], rtol=1e-15)
+    tab = read(CISCREA / "tables" / "table7_yaw_tab.tsv")          # same numbers, CFX units
+    assert (tab.format, tab.x_kind, tab.x.unit_text) == ("plain-table", "angular_rate",
+                                                         "rad s^-1")
+    assert_array_equal(tab.column("yaw").si(tab.path, "moment"), moment.si(t.path))
 
 
 # --- STAR-CCM+ report table (user macro) ---------------------------------------------------
@@ -142,10 +146,7 @@ def test_starccm_report_table_with_trailing_separator(tmp_path):
     assert rep.entry("CD_main").unit.dimension == "dimensionless"
     with pytest.raises(UnitError, match="'CD' matches 2 reports"):
         rep.entry("CD")
-
-
-def test_starccm_report_table_bad_value_names_line(tmp_path):
-    path = write(tmp_path, "report.csv", "Report Name, Value, Unit, \nA, 1.0, \nB, x1, N, \n")
+    path.write_text("Report Name, Value, Unit, \nA, 1.0, \nB, x1, N, \n")
     with pytest.raises(ParseError, match="'x1' is not a number") as err:
         registry.read(path)
     assert err.value.line == 3
@@ -266,9 +267,6 @@ def test_plain_table_delimiters_and_unit_styles(tmp_path, name, text):
     assert_allclose(t.column("drag").si(t.path, "force"), [0.273, 1.06], rtol=1e-15)
 
 
-@pytest.mark.xfail(strict=True, reason="dialects.py:267-268: the decimal comma is decided "
-                   "from the first data row only; a semicolon sweep starting at the zero-speed "
-                   "row '0;0' is read with '.' and fails on '0,1' (line 3)")
 def test_plain_decimal_comma_when_first_row_has_no_comma(tmp_path):
     t = read(write(tmp_path, "z.csv", "speed [m/s];surge [N]\n0;0\n0,1;0,287\n0,2;1,146\n"))
     assert_allclose(t.column("surge").values, [0.0, 0.287, 1.146], rtol=1e-15)
@@ -284,13 +282,6 @@ def test_plain_fixture_tables_in_si(name):
         [0.273, 1.06, 2.39, 4.253, 6.539]
     assert_allclose(speed, [0.1, 0.2, 0.3, 0.4, 0.5], rtol=1e-9)   # ftps: 10 digits printed
     assert_allclose(surge, expected, rtol=1e-9)
-
-
-def test_plain_fixture_yaw_tab_table():
-    t = read(CISCREA / "tables" / "table7_yaw_tab.tsv")
-    assert (t.x_kind, t.x.unit_text, t.column("yaw").unit_text) == ("angular_rate",
-                                                                   "rad s^-1", "N m")
-    assert t.column("yaw").si(t.path, "moment")[-1] == pytest.approx(2.381, rel=1e-15)
 
 
 # --- numbers -------------------------------------------------------------------------------
@@ -360,8 +351,9 @@ def test_column_selection(tmp_path):
     assert t.column("Side Force Monitor: Force (N)").index == 2              # header
     assert t.column("drag monitor").index == 1                               # substring
     assert t.column("Iteration").index == 0
+    assert t.column("iter").index == 0                                      # x too
     for selector, what in [("Monitor", "matches several columns"), ("lift", "matches no")]:
-        with pytest.raises(UnitError, match=what) as err:
+        with pytest.raises(ParseError, match=what) as err:
             t.column(selector)
         assert err.value.line == 1 and "'Side Force Monitor: Force'" in err.value.hint
 
@@ -406,9 +398,6 @@ def test_units_si_applies_only_to_columns_without_a_unit(tmp_path, units):
     assert t.column("lift").si(t.path, "force").tolist() == [4000.0]
 
 
-@pytest.mark.xfail(strict=True, reason="table.py:125-129: --units keys match by substring "
-                   "in dict order, so {'drag': 'N', 'drag-coef': '-'} gives 'drag-coef' "
-                   "the unit N; an exact name should win over a substring")
 def test_units_override_exact_name_wins_over_substring(tmp_path):
     path = write(tmp_path, "c.out", '"r"\n"Iteration" "drag etc.."\n'
                  '("Iteration" "drag" "drag-coef")\n1 2 3\n')

@@ -140,9 +140,6 @@ def test_case_insensitive_where_case_carries_no_meaning(loose, symbol):
     assert lookup(loose).symbol == symbol
 
 
-@pytest.mark.xfail(strict=True, reason="units.py:80-83: the loose (case-folded) table only "
-                   "excludes 'nm' and 'mn', so 'Ms' (megasecond) and 'Mm' (megametre) fold "
-                   "to ms / mm although the comment says ms/Ms case is kept")
 @pytest.mark.parametrize("mega", ["Ms", "Mm"])
 def test_mega_prefix_is_not_folded_to_milli(mega):
     assert lookup(mega) is None

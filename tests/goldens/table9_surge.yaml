@@ -51,7 +51,7 @@ damping:
         inputs:
         - path: fixtures/ciscrea/published/experiment_table9.yaml
           sha256: 6c56f07d3554f4be57a5d4ea87dda2d741ba2d0f2803fda61f347d6339ab5ae9
-          read_as: published-fit-yaml
+          read_as: published-fit
         owner: fit-damping
       cfx-published:
         kind: cfd
@@ -68,7 +68,7 @@ damping:
         inputs:
         - path: fixtures/ciscrea/published/cfx_table8.yaml
           sha256: 727bb675cb43ba7c753e72535d9fb222e19fd859cf1f5c4f1e8804ef44f2647a
-          read_as: published-fit-yaml
+          read_as: published-fit
         owner: fit-damping
 provenance:
   assumptions:
