@@ -1,5 +1,6 @@
 # auvmodel — set-up, demo, tests and benchmarks.  Every target creates the virtual
-# environment it needs (.venv) and installs the project with all its extras.
+# environment it needs (.venv) and installs the project with all its extras (test, plot,
+# control).
 PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
@@ -12,7 +13,7 @@ CIS    := fixtures/ciscrea
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip "setuptools>=64" wheel
-	$(PY) -m pip install --quiet -e ".[test,plot]"
+	$(PY) -m pip install --quiet -e ".[test,plot,control]"
 	@touch $(STAMP)
 
 # The main job on the bundled example: the CISCREA damping model of seed 000, from the

@@ -77,3 +77,26 @@ def parse_weights(values: tuple[str, ...]) -> dict[str, float]:
 
 
 DOF_CHOICE = click.Choice(["surge", "sway", "heave", "roll", "pitch", "yaw"])
+
+
+def parse_added_mass(values: tuple[str, ...]) -> dict[str, float]:
+    out = {}
+    for v in values:
+        dof, sep, value = v.partition("=")
+        try:
+            out[dof] = float(value)
+        except ValueError:
+            sep = ""
+        if not sep or dof not in ("surge", "sway", "heave", "roll", "pitch", "yaw"):
+            raise click.BadParameter(f"{v!r}: expected DOF=VALUE", param_hint="--added-mass")
+    return out
+
+
+def write_text_output(text: str, out: str | None) -> None:
+    """A non-spec output: ``-o FILE`` atomically, else stdout."""
+    if out is None:
+        click.echo(text, nl=False)
+        return
+    from auvmodel.pipeline.atomic import write_atomic
+    write_atomic(out, text)
+    click.echo(f"wrote {out}", err=True)

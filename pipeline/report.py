@@ -61,3 +61,32 @@ def damping_report(spec: dict, dofs: list[str] | None = None) -> str:
             for note in margin.get("rho_scaling") or []:
                 out.append(f"    {note}")
     return "\n".join(out) + "\n"
+
+
+def compensator_report(c) -> str:
+    """The compensator's numbers, the paper's margin and ours side by side."""
+    lo, hi = c.delta_range
+    ilo, ihi = c.delta_range_intervals
+    lines = [f"{c.dof}: compensator with D_LA = {c.d_la:.6g} over x in "
+             f"[{c.speed_range[0]:g}, {c.speed_range[1]:g}]",
+             f"  delta(x) = ({c.nominal.quadratic:g} - {c.model.quadratic:g})|x| + "
+             f"({c.nominal.linear:g} - {c.model.linear:g}) in [{lo:.4g}, {hi:.4g}]"]
+    if (ilo, ihi) != (lo, hi):
+        lines.append(f"  over the nominal's intervals: [{ilo:.4g}, {ihi:.4g}]")
+    lines += [f"  compensated (eq. 23):  D_LA {c.d_la:.4g}, max|delta| {c.delta_bound:.4g}, "
+              f"margin {c.margin_percent:.3g} %",
+              f"  recentred (ours):      {c.recentred_nominal:.5g} ± "
+              f"{c.recentred_half_width:.4g}, margin {c.recentred_margin_percent:.3g} %",
+              f"  absorbed (ours, eq. 20): nominal {c.absorbed_nominal:.4g}, margin "
+              f"{c.absorbed_margin_percent:.3g} %",
+              f"  linearised at x0 = {c.linearised_x0:g} (ours, eq. 19): nominal "
+              f"{c.linearised_nominal:.4g}, margin {c.linearised_margin_percent:.4g} %"]
+    if c.limits is not None:
+        lim = c.limits
+        lines += [f"  limit {lim.tau_max:g}: largest D_LA by compensation torque "
+                  f"{lim.compensation_max_d_la:.4g}, by reach {lim.reach_nominal_max_d_la:.4g} "
+                  f"(nominal) / {lim.reach_worst_max_d_la:.4g} (worst delta)",
+                  f"  steady thrust at the range's end {lim.steady_thrust_at_max:.4g}; largest "
+                  f"compensation torque {lim.max_compensation_torque:.4g}"]
+        lines += [f"  beyond a limit: {v}" for v in lim.violations]
+    return "\n".join(lines) + "\n"

@@ -135,14 +135,17 @@ def plain(obj: Any) -> Any:
     if isinstance(obj, int):
         return int(obj)
     if isinstance(obj, float):
-        return float(obj)
+        return float(obj) + 0.0          # -0.0 → 0.0
     raise TypeError(f"cannot write {type(obj).__name__} into a spec")
 
 
+def dump_plain(doc: dict) -> str:
+    """Any document in the spec's YAML style (flow rows for numbers), without the header."""
+    return yaml.dump(plain(doc), Dumper=_Dumper, sort_keys=False, allow_unicode=True, width=100)
+
+
 def dump(spec: dict) -> str:
-    body = yaml.dump(plain(spec), Dumper=_Dumper, sort_keys=False, allow_unicode=True,
-                     width=100)
-    return HEADER + body
+    return HEADER + dump_plain(spec)
 
 
 # --- load ----------------------------------------------------------------------------

@@ -37,11 +37,23 @@ def render(files: list[str], options: dict) -> str:
     return specs.dump(spec)
 
 
+def render_matlab() -> str:
+    sys.path.insert(0, str(ROOT / "tests"))
+    from test_pipeline_linear import decoupled_spec   # the test's own vehicle
+    from auvmodel.pipeline.linear_export import matlab_script
+    from auvmodel.pipeline.plant import vehicle_from_spec
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return matlab_script(vehicle_from_spec(decoupled_spec()), dofs=["surge", "yaw"])
+
+
 def main() -> int:
     GOLDENS.mkdir(parents=True, exist_ok=True)
     for name, files, options in CASES:
         (GOLDENS / name).write_text(render(files, options), encoding="utf-8")
         print(f"wrote {GOLDENS / name}")
+    (GOLDENS / "plant_decoupled.m").write_text(render_matlab(), encoding="utf-8")
+    print(f"wrote {GOLDENS / 'plant_decoupled.m'}")
     return 0
 
 

@@ -1,0 +1,43 @@
+"""``auvmodel linearize``."""
+from __future__ import annotations
+
+import click
+
+from .common import DOF_CHOICE, guarded, parse_added_mass, write_text_output
+
+
+@click.command("linearize")
+@click.argument("spec_path", metavar="SPEC", type=click.Path(exists=True, dir_okay=False))
+@click.option("--nu0", nargs=6, type=float, metavar="U V W P Q R",
+              help="Operating point: body velocities [m/s, rad/s] (default rest).")
+@click.option("--eta0", nargs=6, type=float, metavar="X Y Z PHI THETA PSI",
+              help="Operating point: position [m] and Euler angles [rad] (default level).")
+@click.option("--uncertain", type=DOF_CHOICE, multiple=True,
+              help="DOFs whose damping spans the uncertainty box (default every DOF with an "
+                   "interval: up to 64 corners).")
+@click.option("--added-mass", multiple=True, metavar="DOF=VALUE",
+              help="Diagonal added mass when the spec has none [kg | kg m^2].")
+@click.option("--format", "fmt", type=click.Choice(["yaml", "json"]), default="yaml",
+              show_default=True)
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
+              help="Write the model here (else stdout).")
+@click.option("--matlab", type=click.Path(dir_okay=False),
+              help="Also write a MATLAB script with ureal parameters.")
+@guarded
+def linearize(spec_path, nu0, eta0, uncertain, added_mass, fmt, out, matlab):
+    """Linear 6-DOF state space about an operating point, with its uncertainty corners."""
+    from auvmodel.pipeline import spec as specs
+    from auvmodel.pipeline.linear_export import linear_model_document, matlab_script
+    from auvmodel.pipeline.plant import vehicle_from_spec
+
+    v = vehicle_from_spec(specs.load(spec_path), parse_added_mass(added_mass))
+    doc = linear_model_document(v, nu0 or None, eta0 or None, list(uncertain) or None)
+    if fmt == "json":
+        import json
+        text = json.dumps(doc, indent=1) + "\n"
+    else:
+        text = specs.dump_plain(doc)
+    if matlab:
+        write_text_output(matlab_script(v, nu0 or None, eta0 or None, list(uncertain) or None),
+                          matlab)
+    write_text_output(text, out)

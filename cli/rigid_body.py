@@ -1,0 +1,42 @@
+"""``auvmodel rigid-body``."""
+from __future__ import annotations
+
+import click
+
+from .common import command_line, guarded, write_spec_output
+
+
+@click.command("rigid-body")
+@click.argument("spec_path", metavar="[SPEC]", required=False,
+                type=click.Path(exists=True, dir_okay=False))
+@click.option("--mass", type=float, required=True, help="Mass [kg].")
+@click.option("--cg", nargs=3, type=float, required=True, metavar="X Y Z",
+              help="Centre of gravity about the reference point [m, body axes].")
+@click.option("--inertia", nargs=3, type=float, required=True, metavar="IX IY IZ",
+              help="Moments of inertia [kg m^2].")
+@click.option("--products", nargs=3, type=float, default=(0.0, 0.0, 0.0), metavar="IXY IXZ IYZ",
+              help="Products of inertia [kg m^2] (default 0: principal axes = body axes).")
+@click.option("--products-sign", type=click.Choice(["fossen", "tensor"]), default="fossen",
+              show_default=True, help="fossen: positive integrals Ixy = ∫xy dm (the tensor "
+              "holds -Ixy); tensor: the off-diagonal tensor entries as given.")
+@click.option("--about", type=click.Choice(["cg", "co"]), default="cg", show_default=True,
+              help="Point the inertia is given about (moved with the parallel-axis rule).")
+@click.option("--volume", type=float, help="Displaced volume [m^3].")
+@click.option("--cb", nargs=3, type=float, metavar="X Y Z", help="Centre of buoyancy [m].")
+@click.option("--rho", type=float, help="Fluid density [kg/m^3] (sets the spec's fluid).")
+@click.option("--g", "gravity", type=float, help="Gravity [m/s^2] (sets the spec's fluid).")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
+              help="Create or update this spec (its rigid-body block only).")
+@guarded
+def rigid_body(spec_path, mass, cg, inertia, products, products_sign, about, volume, cb, rho,
+               gravity, out):
+    """Write the spec's rigid-body block: M_RB about the reference point, W and B."""
+    from auvmodel.pipeline import spec as specs
+    from auvmodel.pipeline.rigid import put_rigid_body
+
+    spec = specs.load(spec_path) if spec_path else (
+        specs.read_spec_for_update(out) if out else None)
+    spec = put_rigid_body(spec, command_line(), rho=rho, g=gravity, mass=mass, r_g=cg,
+                          moments=inertia, products=products, products_sign=products_sign,
+                          about=about, volume=volume, r_b=cb)
+    write_spec_output(specs.dump(spec), out)
