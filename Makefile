@@ -25,6 +25,10 @@ demo: $(STAMP)
 	    $(CIS)/starccm/heave.yaml $(CIS)/starccm/yaw.yaml \
 	    $(CIS)/published/cfx_table8.yaml $(CIS)/published/experiment_table9.yaml \
 	    --vehicle CISCREA -o $(OUT)/ciscrea.yaml --plot $(OUT)/ciscrea.png
+	$(VENV)/bin/auvmodel rigid-body --mass 15.5 --cg 0 0 0.02 --inertia 0.28 0.34 0.3578 \
+	    --g 9.81 -o $(OUT)/ciscrea.yaml
+	$(VENV)/bin/auvmodel compensate $(OUT)/ciscrea.yaml --dof yaw --target-linear 1.2 \
+	    --range -4 4 --model starccm --no-intervals --limit 6 --warn-limits -o $(OUT)/ciscrea.yaml
 	@echo "spec: $(OUT)/ciscrea.yaml  plot: $(OUT)/ciscrea.png"
 
 test: $(STAMP)

@@ -17,8 +17,12 @@ def first_order_plants(v: Vehicle, nu0) -> dict:
     out = {}
     from .plant import linear_damping
     d = linear_damping(v, nu0)
+    lo_hi = _added_mass_interval(v)
     for k, dof in enumerate(DOFS):
         entry = {"inertia": float(m[k, k]), "linear_damping": float(d[k])}
+        if lo_hi is not None:
+            rigid = m[k, k] - v.added_mass[k, k]
+            entry["inertia_interval"] = [float(rigid + lo_hi[0][k]), float(rigid + lo_hi[1][k])]
         if dof in box:
             entry["linear_damping_interval"] = list(box[dof])
         if d[k] > 0:
@@ -26,6 +30,14 @@ def first_order_plants(v: Vehicle, nu0) -> dict:
         entry["compensated"] = dof in v.compensators
         out[dof] = entry
     return out
+
+
+def _added_mass_interval(v: Vehicle):
+    """Diagonal bounds of M_A from the spec's added-mass margin, when it has one."""
+    iv = v.added_mass_interval
+    if iv is None:
+        return None
+    return np.diag(iv[0]), np.diag(iv[1])
 
 
 def _ss_dict(ss: StateSpace) -> dict:
@@ -62,6 +74,12 @@ def to_control(ss: StateSpace):
                             hint="install the control extra: pip install 'auvmodel[control]'"
                             ) from None
     return control.ss(ss.a, ss.b, ss.c, ss.d)
+
+
+def control_models(v: Vehicle, nu0=None, eta0=None, dofs=None):
+    """The nominal and the corner plants as python-control ``StateSpace`` objects."""
+    nominal, chosen, corners = corner_models(v, nu0, eta0, dofs)
+    return to_control(nominal), [(c, to_control(ss)) for c, ss in corners]
 
 
 def _mat(a: np.ndarray) -> str:

@@ -32,6 +32,7 @@ class Vehicle:
     compensators: dict = field(default_factory=dict)    # dof → compensator block
     damping_intervals: dict = field(default_factory=dict)  # dof → ((lo, hi), (lo, hi))
     assumptions: tuple[str, ...] = ()
+    added_mass_interval: tuple[np.ndarray, np.ndarray] | None = None   # M_A low, high
 
     @property
     def mass(self) -> np.ndarray:
@@ -74,7 +75,13 @@ def vehicle_from_spec(spec: dict, added_mass_diag: dict[str, float] | None = Non
     for n in notes:
         warnings.warn(n, AssumptionWarning, stacklevel=2)
     comps = {d: c for d, c in (spec.get("compensator") or {}).items()}
-    return Vehicle(body, ma, lin, quad, weight, buoyancy, comps, intervals, tuple(notes))
+    margin = am.get("margin") or {}
+    interval = None
+    if margin.get("interval_low") is not None and margin.get("interval_high") is not None:
+        interval = (np.array(margin["interval_low"], float),
+                    np.array(margin["interval_high"], float))
+    return Vehicle(body, ma, lin, quad, weight, buoyancy, comps, intervals, tuple(notes),
+                   interval)
 
 
 def damping_force(v: Vehicle, nu, compensated: bool = False) -> np.ndarray:

@@ -103,6 +103,21 @@ def test_poles_match_python_control_and_corners(vehicle):
     np.testing.assert_allclose(ours, theirs, atol=1e-9)
     doc = linear_model_document(vehicle)
     assert len(doc["corners"]) == 64 and doc["plants"]["surge"]["inertia"] == pytest.approx(27.5)
+    from auvmodel.pipeline.linear_export import control_models
+    nom, corner_sys = control_models(vehicle, dofs=["yaw"])
+    assert len(corner_sys) == 2 and all(s.nstates == 12 for _, s in corner_sys)
+
+
+def test_inertia_interval_from_the_added_mass_margin():
+    spec = decoupled_spec()
+    spec["added_mass"]["margin"] = {
+        "interval_low": np.diag([11.8, 17.9, 52.7, 0.385, 0.791, 0.0854]).tolist(),
+        "interval_high": np.diag([12.0, 20.3, 67.1, 0.91, 1.54, 0.138]).tolist()}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        doc = linear_model_document(vehicle_from_spec(spec))
+    assert doc["plants"]["yaw"]["inertia_interval"] == pytest.approx([0.3578 + 0.0854,
+                                                                      0.3578 + 0.138])
 
 
 def _matlab_structure_ok(text: str) -> None:
