@@ -37,14 +37,37 @@ def guarded(func):
     return wrapper
 
 
-def write_spec_output(text: str, out: str | None) -> None:
-    """The one output rule: ``-o SPEC`` writes it atomically, without ``-o`` to stdout."""
+def write_output(text: str, out: str | None) -> None:
+    """The one output rule: ``-o FILE`` writes it atomically, without ``-o`` to stdout."""
     if out is None:
         click.echo(text, nl=False)
         return
     from auvmodel.pipeline.atomic import write_atomic
     write_atomic(out, text)
     click.echo(f"wrote {out}", err=True)
+
+
+def parse_pairs(values: tuple[str, ...], option: str, what: str,
+                keys: tuple[str, ...] | None = None) -> dict[str, float]:
+    """``NAME=NUMBER`` options (repeatable) → a mapping; bad ones are usage errors."""
+    out = {}
+    for v in values:
+        name, sep, number = v.rpartition("=")
+        try:
+            out[name] = float(number)
+        except ValueError:
+            sep = ""
+        if not sep or not name or (keys is not None and name not in keys):
+            raise click.BadParameter(f"{v!r}: expected {what}", param_hint=option)
+    return out
+
+
+def parse_weights(values: tuple[str, ...]) -> dict[str, float]:
+    return parse_pairs(values, "--weights", "NAME=WEIGHT")
+
+
+def parse_added_mass(values: tuple[str, ...]) -> dict[str, float]:
+    return parse_pairs(values, "--added-mass", "DOF=VALUE", DOFS)
 
 
 def parse_units(values: tuple[str, ...]):
@@ -63,40 +86,6 @@ def parse_units(values: tuple[str, ...]):
     return out
 
 
-def parse_weights(values: tuple[str, ...]) -> dict[str, float]:
-    out = {}
-    for v in values:
-        name, sep, w = v.rpartition("=")
-        try:
-            out[name] = float(w)
-        except ValueError:
-            sep = ""
-        if not sep or not name:
-            raise click.BadParameter(f"{v!r}: expected NAME=WEIGHT", param_hint="--weights")
-    return out
+DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+DOF_CHOICE = click.Choice(list(DOFS))
 
-
-DOF_CHOICE = click.Choice(["surge", "sway", "heave", "roll", "pitch", "yaw"])
-
-
-def parse_added_mass(values: tuple[str, ...]) -> dict[str, float]:
-    out = {}
-    for v in values:
-        dof, sep, value = v.partition("=")
-        try:
-            out[dof] = float(value)
-        except ValueError:
-            sep = ""
-        if not sep or dof not in ("surge", "sway", "heave", "roll", "pitch", "yaw"):
-            raise click.BadParameter(f"{v!r}: expected DOF=VALUE", param_hint="--added-mass")
-    return out
-
-
-def write_text_output(text: str, out: str | None) -> None:
-    """A non-spec output: ``-o FILE`` atomically, else stdout."""
-    if out is None:
-        click.echo(text, nl=False)
-        return
-    from auvmodel.pipeline.atomic import write_atomic
-    write_atomic(out, text)
-    click.echo(f"wrote {out}", err=True)

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import click
 
-from .common import DOF_CHOICE, command_line, guarded, write_spec_output
+from .common import DOF_CHOICE, command_line, guarded, write_output
 
 
 @click.command("compensate")
@@ -53,5 +53,5 @@ def compensate(spec_path, dof, d_la, target_margin, speed_range, nominal_coeffs,
         import warnings
         for v in result.limits.violations:
             warnings.warn(f"{dof}: {v}")
-    write_spec_output(specs.dump(spec), out)
+    write_output(specs.dump(spec), out)
     click.echo(compensator_report(result), err=True, nl=False)

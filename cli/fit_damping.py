@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import click
 
-from .common import DOF_CHOICE, command_line, guarded, parse_units, write_spec_output
+from .common import DOF_CHOICE, command_line, guarded, parse_units, write_output
 
 
 @click.command("fit-damping")
@@ -79,6 +79,6 @@ def fit_damping(files, dof, source, format_, units, column, model, velocity, for
     if plot:
         from auvmodel.pipeline.plot import plot_damping
         plot_damping(spec, plot, sorted({r.dof for r in results}))
-    write_spec_output(text, out)
+    write_output(text, out)
     if not quiet:
         click.echo(damping_report(spec, sorted({r.dof for r in results})), err=True, nl=False)

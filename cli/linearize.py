@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import click
 
-from .common import DOF_CHOICE, guarded, parse_added_mass, write_text_output
+from .common import DOF_CHOICE, guarded, parse_added_mass, write_output
 
 
 @click.command("linearize")
@@ -38,6 +38,6 @@ def linearize(spec_path, nu0, eta0, uncertain, added_mass, fmt, out, matlab):
     else:
         text = specs.dump_plain(doc)
     if matlab:
-        write_text_output(matlab_script(v, nu0 or None, eta0 or None, list(uncertain) or None),
+        write_output(matlab_script(v, nu0 or None, eta0 or None, list(uncertain) or None),
                           matlab)
-    write_text_output(text, out)
+    write_output(text, out)

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import click
 
-from .common import DOF_CHOICE, command_line, guarded, parse_weights, write_spec_output
+from .common import DOF_CHOICE, command_line, guarded, parse_weights, write_output
 
 
 @click.command("merge")
@@ -23,6 +23,6 @@ def merge(spec_path, dof, weights, out, quiet):
 
     spec = merge_spec(specs.load(spec_path), list(dof) or None, parse_weights(weights),
                       command_line())
-    write_spec_output(specs.dump(spec), out)
+    write_output(specs.dump(spec), out)
     if not quiet:
         click.echo(damping_report(spec, list(dof) or None), err=True, nl=False)

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import click
 
-from .common import command_line, guarded, write_spec_output
+from .common import command_line, guarded, write_output
 
 
 @click.command("rigid-body")
@@ -39,4 +39,4 @@ def rigid_body(spec_path, mass, cg, inertia, products, products_sign, about, vol
     spec = put_rigid_body(spec, command_line(), rho=rho, g=gravity, mass=mass, r_g=cg,
                           moments=inertia, products=products, products_sign=products_sign,
                           about=about, volume=volume, r_b=cb)
-    write_spec_output(specs.dump(spec), out)
+    write_output(specs.dump(spec), out)

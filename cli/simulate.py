@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import click
 
-from .common import guarded, parse_added_mass, write_text_output
+from .common import DOFS, guarded, parse_added_mass, parse_pairs, write_output
 
 
 @click.command("simulate")
@@ -28,5 +28,6 @@ def simulate(spec_path, thrust, schedule, duration, dt, compare, added_mass, out
     from auvmodel.pipeline.simulation_run import run_simulation
 
     v = vehicle_from_spec(specs.load(spec_path), parse_added_mass(added_mass))
-    text = run_simulation(v, thrust, schedule, duration, dt, compare, plot)
-    write_text_output(text, out)
+    thrusts = parse_pairs(thrust, "--thrust", "DOF=TAU", DOFS)
+    text = run_simulation(v, thrusts, schedule, duration, dt, compare, plot)
+    write_output(text, out)

@@ -13,17 +13,10 @@ NU = ("u", "v", "w", "p", "q", "r")
 ETA = ("x", "y", "z", "phi", "theta", "psi")
 
 
-def parse_thrusts(items) -> np.ndarray:
+def thrust_vector(thrust: dict[str, float]) -> np.ndarray:
     tau = np.zeros(6)
-    for item in items:
-        dof, sep, value = item.partition("=")
-        if not sep or dof not in DOFS:
-            raise AuvModelError(f"--thrust {item!r}: expected DOF=TAU with DOF one of "
-                                f"{', '.join(DOFS)}")
-        try:
-            tau[DOFS.index(dof)] = float(value)
-        except ValueError:
-            raise AuvModelError(f"--thrust {item!r}: {value!r} is not a number") from None
+    for dof, value in thrust.items():
+        tau[DOFS.index(dof)] = value
     return tau
 
 
@@ -54,7 +47,7 @@ def read_schedule(path: str):
 def run_simulation(v: Vehicle, thrust, schedule, duration, dt, compare, plot) -> str:
     if bool(thrust) == bool(schedule):
         raise AuvModelError("give either --thrust DOF=TAU or --schedule CSV")
-    tau = read_schedule(schedule) if schedule else parse_thrusts(thrust)
+    tau = read_schedule(schedule) if schedule else thrust_vector(thrust)
     modes = ["nonlinear"] + (["linear", "compensated"] if compare else [])
     runs = {m: simulate(v, tau, duration, dt, m) for m in modes}
     t = runs["nonlinear"][0]

@@ -159,6 +159,6 @@ def test_linearize_and_simulate_commands(tmp_path):
     assert last["u"] == pytest.approx(steady_speed(2.2, 23.75, 5.0), rel=1e-3)
     bad = CliRunner().invoke(cli, ["simulate", str(spec), "--thrust", "forward=5",
                                    "--duration", "1"])
-    assert bad.exit_code == 1 and "DOF=TAU" in bad.stderr
+    assert bad.exit_code == 2 and "DOF=TAU" in bad.stderr
     none = CliRunner().invoke(cli, ["linearize", str(tmp_path / "s.yaml").replace("s.yaml", "x")])
     assert none.exit_code == 2
