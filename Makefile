@@ -5,6 +5,12 @@ PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
+# The bem extra (capytaine, which pins pandas < 3) gets an environment of its own, so the
+# suite runs twice: pandas 3 without capytaine, pandas 2 with it.
+BEMVENV ?= .venv-bem
+BEMPY  := $(BEMVENV)/bin/python
+BEMSTAMP := $(BEMVENV)/.installed
+export CAPYTAINE_CACHE_DIR ?= $(CURDIR)/.cache/capytaine
 OUT    ?= demo-out
 CIS    := fixtures/ciscrea
 
@@ -15,6 +21,12 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet --upgrade pip "setuptools>=64" wheel
 	$(PY) -m pip install --quiet -e ".[test,plot,control]"
 	@touch $(STAMP)
+
+$(BEMSTAMP): pyproject.toml
+	$(PYTHON) -m venv $(BEMVENV)
+	$(BEMPY) -m pip install --quiet --upgrade pip "setuptools>=64" wheel
+	$(BEMPY) -m pip install --quiet -e ".[test,plot,control,bem]"
+	@touch $(BEMSTAMP)
 
 # The main job on the bundled example: the CISCREA damping model of seed 000, from the
 # STAR-CCM+ sweeps (monitor histories and an XY plot) and the published CFX and pool fits.
@@ -31,8 +43,9 @@ demo: $(STAMP)
 	    --range -4 4 --model starccm --no-intervals --limit 6 --warn-limits -o $(OUT)/ciscrea.yaml
 	@echo "spec: $(OUT)/ciscrea.yaml  plot: $(OUT)/ciscrea.png"
 
-test: $(STAMP)
+test: $(STAMP) $(BEMSTAMP)
 	$(PY) -m pytest
+	$(BEMPY) -m pytest
 
 bench: $(STAMP)
 	$(PY) benchmarks/bench_parse.py
@@ -46,4 +59,4 @@ goldens: $(STAMP)
 	$(PY) tools/make_goldens.py
 
 clean:
-	rm -rf $(VENV) $(OUT) bench-out build *.egg-info .pytest_cache
+	rm -rf $(VENV) $(BEMVENV) $(OUT) bench-out build *.egg-info .pytest_cache .cache

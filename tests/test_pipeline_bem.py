@@ -1,0 +1,110 @@
+"""The embedded BEM solver and its mesh checks (seed 002 Tables 2–4 style verification).
+
+The solves need the bem extra (capytaine, pandas < 3); `make test` runs this file in both
+environments, and the solver tests skip with the reason in the one without capytaine.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from auvmodel.pipeline.mesh_checks import (MeshError, PanelMesh, check, mirror_planes,
+                                           open_edges, rotation_order, signed_volume)
+from auvmodel.pipeline.mesh_shapes import box, lamb_spheroid, sphere, spheroid
+
+SPHERE = 2.0 / 3.0 * np.pi          # 2/3 π ρ r³ for r = 1 m, ρ = 1 kg/m³ (seed 002 Table 2)
+
+
+def needs_capytaine():
+    return pytest.importorskip("capytaine", reason="the bem extra (capytaine) is not installed "
+                               "in this environment; `make test` runs it in .venv-bem")
+
+
+def test_primitive_meshes_are_closed_with_outward_normals():
+    b = box((0.525, 0.406, 0.395), (12, 8, 8))
+    assert signed_volume(b) == pytest.approx(0.525 * 0.406 * 0.395)
+    s = sphere(1.0, 32, 32)
+    assert 0.98 * 4 / 3 * np.pi < signed_volume(s) < 4 / 3 * np.pi
+    assert open_edges(b) == 0 and open_edges(s) == 0
+
+
+def test_inverted_normals_and_holes_are_refused():
+    s = sphere(1.0, 16, 16)
+    inverted = PanelMesh(s.vertices, s.faces[:, ::-1])
+    with pytest.raises(MeshError, match="inwards"):
+        check(inverted)
+    holed = PanelMesh(s.vertices, s.faces[16:])            # the nose cap removed
+    with pytest.raises(MeshError, match="not closed"):
+        check(holed)
+    big = PanelMesh(s.vertices * 1000, s.faces)            # mm read as m
+    assert any("units" in w for w in check(big))
+
+
+def test_symmetry_detection():
+    assert mirror_planes(box((1, 0.5, 0.4), (6, 4, 4))) == ("xOz", "yOz")
+    shifted = box((1, 0.5, 0.4), (6, 4, 4), center=(0.1, 0, 0))
+    assert mirror_planes(shifted) == ("xOz",)
+    order, point = rotation_order(spheroid(2, 0.5, 24, 24, axis=(0.3, -0.1)))
+    assert order == 24 and point == pytest.approx([0, 0.3, -0.1])
+    assert rotation_order(box((1, 0.5, 0.4), (6, 4, 4))) is None
+
+
+@pytest.mark.parametrize("n,tol", [((24, 40), 0.005)])
+def test_sphere_within_half_a_percent(n, tol):
+    needs_capytaine()
+    from auvmodel.pipeline.bem import solve
+    mesh = sphere(1.0, *n)                                   # about 1000 panels, poles on x
+    r = solve(mesh, 1.0, symmetry="none")
+    diag = np.diag(r.added_mass)
+    # surge sees the poles; sway and heave do not
+    assert abs(diag[1] / SPHERE - 1) < tol and abs(diag[2] / SPHERE - 1) < tol
+    assert abs(diag[0] / SPHERE - 1) < 0.01
+    assert np.max(np.abs(r.added_mass - np.diag(diag))) < 1e-3
+
+
+def test_sphere_convergence_table():
+    needs_capytaine()
+    from auvmodel.pipeline.bem import solve
+    errors = []
+    for n_axial, n_around in ((16, 16), (24, 24), (32, 32), (48, 48)):
+        r = solve(sphere(1.0, n_axial, n_around), 1.0)     # symmetry detected
+        errors.append(np.abs(np.diag(r.added_mass)[:3] / SPHERE - 1))
+    errors = np.array(errors)
+    assert np.all(errors[-1] < 0.005)                       # 2304 panels: all three < 0.5 %
+    assert np.all(errors[-1] <= errors[0])
+
+
+def test_spheroid_against_lamb_and_symmetry_paths_agree():
+    needs_capytaine()
+    from auvmodel.pipeline.bem import solve
+    mesh = spheroid(2.0, 0.5, 48, 48, axis=(0.3, 0.0))
+    centre = (0.0, 0.3, 0.0)
+    plain = solve(mesh, 1.0, centre, symmetry="none")
+    fast = solve(mesh, 1.0, centre)
+    assert fast.symmetry == "rotation-48"
+    scale = np.max(np.abs(np.diag(plain.added_mass)))
+    assert np.max(np.abs(fast.added_mass - plain.added_mass)) / scale < 1e-5
+    lamb = lamb_spheroid(2.0, 0.5, 1.0)
+    d = np.diag(fast.added_mass)
+    assert d[0] == pytest.approx(lamb["A11"], rel=0.02)
+    assert d[1] == pytest.approx(lamb["A22"], rel=0.005) and d[2] == pytest.approx(lamb["A22"], rel=0.005)
+    assert d[4] == pytest.approx(lamb["A55"], rel=0.01) and d[5] == pytest.approx(lamb["A55"], rel=0.01)
+
+
+def test_box_two_planes_match_the_plain_solve():
+    needs_capytaine()
+    from auvmodel.pipeline.bem import solve
+    mesh = box((0.525, 0.406, 0.395), (12, 10, 10))
+    plain = solve(mesh, 1025.0, symmetry="none")
+    fast = solve(mesh, 1025.0)
+    assert fast.symmetry == "xOz+yOz"
+    scale = np.max(np.abs(np.diag(plain.added_mass)))
+    assert np.max(np.abs(fast.added_mass - plain.added_mass)) / scale < 1e-10
+
+
+def test_rho_is_required():
+    needs_capytaine()
+    from auvmodel.parsers.errors import AuvModelError
+    from auvmodel.pipeline.bem import solve
+    with pytest.raises(AuvModelError, match="density"):
+        solve(sphere(1.0, 8, 8), None)
