@@ -54,6 +54,8 @@ bench: $(STAMP)
 # Regenerate the CISCREA and bad-input fixtures (deterministic) and the exact-text goldens.
 fixtures: $(STAMP)
 	$(PY) tools/make_fixtures.py
+	$(PY) tools/make_added_mass_fixtures.py
+	$(PY) tools/make_experiment_fixtures.py
 
 goldens: $(STAMP)
 	$(PY) tools/make_goldens.py

@@ -16,6 +16,8 @@ COMMANDS = {
                     "Fit quadratic damping to CFD or experiment sweeps; merge into a spec."),
     "merge": ("auvmodel.cli.merge", "merge",
               "Re-merge the damping sources of a spec into nominal models."),
+    "added-mass": ("auvmodel.cli.added_mass", "added_mass",
+                   "Added mass from WAMIT, MCC or a hull mesh (BEM), checked and merged."),
     "compensate": ("auvmodel.cli.compensate", "compensate",
                    "Nonlinear damping compensator and the linear plant's uncertainty margin."),
     "rigid-body": ("auvmodel.cli.rigid_body", "rigid_body",

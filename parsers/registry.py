@@ -96,4 +96,5 @@ def read(path: str | Path, format: str | None = None, families: tuple[str, ...] 
 def _load_all() -> None:
     # Importing the format modules registers them; kept here so that `import
     # auvmodel.parsers.registry` alone gives the full registry.
-    from . import dialects, fluent_transcript, published_fit, sweepfile  # noqa: F401
+    from . import (decay_setup, dialects, fluent_transcript, mcc, published_fit,  # noqa: F401
+                   sweepfile, thrust, timing, tracks, wamit)

@@ -9,6 +9,7 @@ fails or looks wrong, number syntax (Java ``E`` exponents, Fortran ``D`` exponen
 from __future__ import annotations
 
 import re
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Mapping
@@ -21,6 +22,7 @@ from .textfile import decode, ends_with_newline, read_bytes
 from .units import Unit, lookup
 
 UnitsOption = Mapping[str, str] | str | None
+_FLOAT_PRECISION = "unset"      # decided on first use (pandas is imported lazily)
 SI_ASSUMED = Unit("SI", None, 1.0)  # type: ignore[arg-type]  # dimension taken from use
 
 _NUMBER_FIXES = {"infinity": "inf", "+infinity": "inf", "-infinity": "-inf", "nan": "nan",
@@ -203,27 +205,40 @@ def read_numeric_table(path: str | Path, layout: HeaderLayout, format_name: str,
     return Table(path, format_name, columns, lines, layout.header_line, kind, dict(layout.meta))
 
 
+def _float_precision() -> str | None:
+    import pandas as pd
+    return None if int(pd.__version__.split(".")[0]) >= 3 else "round_trip"
+
+
 def _fast_path(path: str, layout: HeaderLayout, n: int):
     """pandas' C parser; ``None`` when anything looks off, so that the re-scan decides.
 
+    ``float_precision="round_trip"`` with pandas 2, whose default parser can be one ulp off
+    ``float()`` (pandas 3's is exact and faster); the slow path uses ``float()``.
     Blank lines are kept as rows (``skip_blank_lines=False``) so that row i is file line
-    ``data_start + 1 + i``; a blank line, a short (truncated) row, an extra field or a
-    literal NaN all show up as NaN and send the file to the line-by-line re-scan.
+    ``data_start + 1 + i``; a blank line, a short (truncated) row or a literal NaN shows up
+    as NaN, an extra field as a ParserWarning: each sends the file to the line-by-line
+    re-scan, which names the line.
     """
     import pandas as pd
+    global _FLOAT_PRECISION
+    if _FLOAT_PRECISION == "unset":
+        _FLOAT_PRECISION = _float_precision()
     try:
-        # one column more than the header: a row with an extra field shows there instead
-        # of pandas silently turning the first field into an index
-        frame = pd.read_csv(path, sep=r"\s+" if layout.sep == "ws" else layout.sep,
-                            header=None, skiprows=layout.data_start, dtype=np.float64,
-                            engine="c", encoding="utf-8-sig", skip_blank_lines=False,
-                            names=range(n + 1))
+        with warnings.catch_warnings():
+            # a row with more fields than the header: pandas drops the extra with a
+            # ParserWarning under index_col=False; as an error it sends us to the re-scan
+            warnings.simplefilter("error", pd.errors.ParserWarning)
+            frame = pd.read_csv(path, sep=r"\s+" if layout.sep == "ws" else layout.sep,
+                                header=None, skiprows=layout.data_start, dtype=np.float64,
+                                engine="c", encoding="utf-8", skip_blank_lines=False,
+                                names=range(n), index_col=False,
+                                float_precision=_FLOAT_PRECISION)
     except Exception:            # any failure: the line-by-line scan gives the real cause
         return None, None
     data = frame.to_numpy(dtype=np.float64, copy=False)
-    if not np.isnan(data[:, n]).all() or np.isnan(data[:, :n]).any():
+    if data.shape[1] != n or np.isnan(data).any():
         return None, None
-    data = data[:, :n]
     lines = np.arange(layout.data_start + 1, layout.data_start + 1 + data.shape[0])
     return data, lines
 

@@ -18,7 +18,7 @@ import numpy as np
 
 from auvmodel.parsers.errors import AuvModelError
 
-from .mesh_checks import MeshError, PanelMesh, check, mirror_planes, rotation_order
+from .mesh_checks import MeshError, SolverMesh, check, mirror_planes, rotation_order
 
 CAPYTAINE_DOFS = ("Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw")
 # new = P·old: the cyclic permutation taking the hull's x axis onto z (a rotation, det +1)
@@ -66,17 +66,17 @@ def _solve(cpt, mesh, rotation_center, rho) -> np.ndarray:
     return a
 
 
-def plain_mesh(cpt, mesh: PanelMesh):
+def plain_mesh(cpt, mesh: SolverMesh):
     return cpt.Mesh(vertices=np.array(mesh.vertices), faces=np.array(mesh.faces),
                     auto_clean=False, auto_check=False)
 
 
-def _half(mesh: PanelMesh, axis: int) -> PanelMesh:
+def _half(mesh: SolverMesh, axis: int) -> SolverMesh:
     centres = mesh.vertices[mesh.faces].mean(axis=1)
-    return PanelMesh(mesh.vertices, mesh.faces[centres[:, axis] > 0], mesh.path)
+    return SolverMesh(mesh.vertices, mesh.faces[centres[:, axis] > 0], mesh.path)
 
 
-def solve(mesh: PanelMesh, rho: float, rotation_center=(0.0, 0.0, 0.0),
+def solve(mesh: SolverMesh, rho: float, rotation_center=(0.0, 0.0, 0.0),
           symmetry: str = "detect", declared_planes: tuple[str, ...] = ()) -> BemResult:
     """The 6×6 added mass of the mesh in an unbounded fluid, about ``rotation_center``.
 
@@ -114,7 +114,7 @@ def solve(mesh: PanelMesh, rho: float, rotation_center=(0.0, 0.0, 0.0),
     return BemResult(a, center, rho, len(mesh.faces), "none", tuple(warnings))
 
 
-def _solve_rotation(cpt, mesh: PanelMesh, rot, center, rho, warnings) -> BemResult:
+def _solve_rotation(cpt, mesh: SolverMesh, rot, center, rho, warnings) -> BemResult:
     order, axis_point = rot
     # translate the axis onto the x axis, turn x onto z (cyclic, proper rotation)
     v = (mesh.vertices - axis_point) @ CYCLIC.T

@@ -20,7 +20,7 @@ class MeshError(AuvModelError, ValueError):
 
 
 @dataclass(frozen=True, eq=False)
-class PanelMesh:
+class SolverMesh:
     """Vertices [m] (n×3) and quadrilateral panels (m×4 vertex indices; a triangle repeats
     its last vertex), in the body axes of the file."""
     vertices: np.ndarray
@@ -42,14 +42,14 @@ class PanelMesh:
         return float(np.max(np.ptp(self.vertices, axis=0)))
 
 
-def _welded(mesh: PanelMesh, tol: float) -> np.ndarray:
+def _welded(mesh: SolverMesh, tol: float) -> np.ndarray:
     """Faces with coincident vertices merged (STL and GDF repeat vertices per panel)."""
     keys = np.round(mesh.vertices / tol).astype(np.int64)
     _, inverse = np.unique(keys, axis=0, return_inverse=True)
     return inverse.reshape(-1)[mesh.faces]
 
 
-def signed_volume(mesh: PanelMesh) -> float:
+def signed_volume(mesh: SolverMesh) -> float:
     """Volume enclosed, positive for outward normals (divergence theorem on triangles)."""
     v = mesh.vertices
     total = 0.0
@@ -59,7 +59,7 @@ def signed_volume(mesh: PanelMesh) -> float:
     return float(total / 6.0)
 
 
-def open_edges(mesh: PanelMesh, tol: float | None = None) -> int:
+def open_edges(mesh: SolverMesh, tol: float | None = None) -> int:
     """Edges used by one panel only (a hole, or a half mesh without its symmetry plane)."""
     tol = tol or 1e-6 * max(mesh.length, 1e-12)
     f = _welded(mesh, tol)
@@ -70,7 +70,7 @@ def open_edges(mesh: PanelMesh, tol: float | None = None) -> int:
     return int(np.sum(counts == 1))
 
 
-def check(mesh: PanelMesh, half_planes: tuple[str, ...] = ()) -> list[str]:
+def check(mesh: SolverMesh, half_planes: tuple[str, ...] = ()) -> list[str]:
     """Refuse inverted normals and holes; return warnings (size)."""
     warnings = []
     if len(mesh.faces) == 0:
@@ -100,7 +100,7 @@ def _maps_onto_itself(points: np.ndarray, mapped: np.ndarray, tol: float) -> boo
     return bool(np.all(np.isfinite(dist)))
 
 
-def mirror_planes(mesh: PanelMesh, rel_tol: float = 1e-6) -> tuple[str, ...]:
+def mirror_planes(mesh: SolverMesh, rel_tol: float = 1e-6) -> tuple[str, ...]:
     """The planes ``xOz`` (y = 0) and ``yOz`` (x = 0) the mesh is mirror-symmetric about."""
     tol = rel_tol * mesh.length
     found = []
@@ -115,7 +115,7 @@ def mirror_planes(mesh: PanelMesh, rel_tol: float = 1e-6) -> tuple[str, ...]:
     return tuple(found)
 
 
-def rotation_order(mesh: PanelMesh, rel_tol: float = 1e-6, max_order: int = 360
+def rotation_order(mesh: SolverMesh, rel_tol: float = 1e-6, max_order: int = 360
                    ) -> tuple[int, np.ndarray] | None:
     """(n, axis point) when the mesh is n-fold rotation symmetric about an axis parallel
     to x through the centre of its vertices' (y, z) bounding box; else None."""

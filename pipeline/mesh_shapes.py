@@ -8,10 +8,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .mesh_checks import PanelMesh
+from .mesh_checks import SolverMesh
 
 
-def box(size=(1.0, 1.0, 1.0), resolution=(8, 8, 8), center=(0.0, 0.0, 0.0)) -> PanelMesh:
+def box(size=(1.0, 1.0, 1.0), resolution=(8, 8, 8), center=(0.0, 0.0, 0.0)) -> SolverMesh:
     """A box of ``size`` [m] with ``resolution`` panels along x, y, z."""
     lx, ly, lz = size
     nx, ny, nz = resolution
@@ -36,11 +36,11 @@ def box(size=(1.0, 1.0, 1.0), resolution=(8, 8, 8), center=(0.0, 0.0, 0.0)) -> P
     grid(o + ey, ez, ex, nz, nx)             # y = +ly/2, normal +y
     grid(o, ez, ey, nz, ny)                  # x = -lx/2, normal -x
     grid(o + ex, ey, ez, ny, nz)             # x = +lx/2, normal +x
-    return PanelMesh(np.array(verts) + np.asarray(center), np.array(faces))
+    return SolverMesh(np.array(verts) + np.asarray(center), np.array(faces))
 
 
 def revolution(radius_of_x, x_min: float, x_max: float, n_axial: int, n_around: int,
-               axis=(0.0, 0.0), cosine: bool = True) -> PanelMesh:
+               axis=(0.0, 0.0), cosine: bool = True) -> SolverMesh:
     """A body of revolution about an axis parallel to x through (y, z) = ``axis``.
 
     ``radius_of_x`` gives the radius [m]; the ends at x_min and x_max must have radius 0
@@ -71,16 +71,16 @@ def revolution(radius_of_x, x_min: float, x_max: float, n_axial: int, n_around: 
     for j in range(n_around):             # tail fan
         faces.append([last, ring(n_axial - 1, j), ring(n_axial - 1, j + 1),
                       ring(n_axial - 1, j + 1)])
-    return PanelMesh(verts, np.array(faces))
+    return SolverMesh(verts, np.array(faces))
 
 
-def spheroid(a: float, b: float, n_axial: int, n_around: int, axis=(0.0, 0.0)) -> PanelMesh:
+def spheroid(a: float, b: float, n_axial: int, n_around: int, axis=(0.0, 0.0)) -> SolverMesh:
     """Prolate spheroid, semi-axis ``a`` along x and ``b`` across [m]."""
     return revolution(lambda x: b * np.sqrt(max(0.0, 1 - (x / a) ** 2)), -a, a, n_axial,
                       n_around, axis)
 
 
-def sphere(radius: float, n_axial: int, n_around: int) -> PanelMesh:
+def sphere(radius: float, n_axial: int, n_around: int) -> SolverMesh:
     return spheroid(radius, radius, n_axial, n_around)
 
 

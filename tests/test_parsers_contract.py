@@ -23,31 +23,7 @@ from auvmodel.parsers.registry import Format
 
 from conftest import BAD, CISCREA
 
-FAMILIES = {"table", "report", "residuals", "sweep-file", "published-fit"}
-
-# One good inline sample per registered format: (file content, its usual suffix).
-SAMPLES = {
-    "starccm-csv": ('"Iteration","Drag Monitor: Drag Monitor (N)"\n1,0.5\n2,0.4\n', ".csv"),
-    "starccm-report": ("Report Name, Value, Unit, \nDrag, 12.5, N, \n", ".csv"),
-    "cfx-mondata": ('"ACCUMULATED TIMESTEP","USER POINT,Drag X [N]"\n1,2.0e+00\n', ".csv"),
-    "cfx-post": ("[Name]\nn\n\n[Data]\nVelocity [ m s^-1 ], Drag [ N ]\n0.1, 2.0\n", ".csv"),
-    "fluent-report": ('"d-rfile"\n"Iteration" "d"\n("Iteration" "d")\n1 0.5\n2 0.4\n', ".out"),
-    "fluent-legacy": ('"Drag Convergence"\n"Flow Time" "cd"\n5.00000e-03     7.61066e-02\n'
-                      "1.00000e-02     2.74378e-03\n", ".txt"),
-    "plain-table": ("speed (m/s),surge (N)\n0.1,0.273\n0.2,1.06\n", ".csv"),
-    "fluent-transcript": ("  iter  continuity  x-velocity     time/iter\n"
-                          "     1  1.0000e+00  2.0979e-02  0:53:12  399\n", ".trn"),
-    "published-fit": ("auvmodel_published_fit: 1\nsource: s\nfits:\n"
-                      "  - {dof: surge, linear: 1.0, quadratic: 2.0}\n", ".yaml"),
-    "published-fit-csv": ("dof,linear,quadratic\nsurge,1.0,2.0\n", ".csv"),
-    "sweep-file": (None, ".yaml"),              # needs run files: the CISCREA fixture
-}
-
-
-RECORD = {"starccm-report": "ReportTable", "fluent-transcript": "ResidualHistory",
-          "published-fit": "PublishedFits", "published-fit-csv": "PublishedFits",
-          "sweep-file": "SweepFile"}
-RECORD.update({f: "Table" for f in SAMPLES if f not in RECORD})
+from format_samples import FAMILIES, READ_OPTIONS, RECORD, SAMPLES
 
 
 def sample_path(tmp_path, fmt, name="sample"):
@@ -74,7 +50,7 @@ def test_every_format_has_description_family_and_a_good_sample():
 def test_detection_by_sniffing_and_by_suffix(tmp_path, fmt):
     path = sample_path(tmp_path, fmt)
     assert registry.detect(path).name == fmt                      # usual suffix
-    record = registry.read(path)
+    record = registry.read(path, **READ_OPTIONS.get(fmt, {}))
     assert type(record).__name__ == RECORD[fmt]
     if fmt not in ("sweep-file", "published-fit"):
         assert record.format == fmt

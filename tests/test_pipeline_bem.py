@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from auvmodel.pipeline.mesh_checks import (MeshError, PanelMesh, check, mirror_planes,
+from auvmodel.pipeline.mesh_checks import (MeshError, SolverMesh, check, mirror_planes,
                                            open_edges, rotation_order, signed_volume)
 from auvmodel.pipeline.mesh_shapes import box, lamb_spheroid, sphere, spheroid
 
@@ -30,13 +30,13 @@ def test_primitive_meshes_are_closed_with_outward_normals():
 
 def test_inverted_normals_and_holes_are_refused():
     s = sphere(1.0, 16, 16)
-    inverted = PanelMesh(s.vertices, s.faces[:, ::-1])
+    inverted = SolverMesh(s.vertices, s.faces[:, ::-1])
     with pytest.raises(MeshError, match="inwards"):
         check(inverted)
-    holed = PanelMesh(s.vertices, s.faces[16:])            # the nose cap removed
+    holed = SolverMesh(s.vertices, s.faces[16:])            # the nose cap removed
     with pytest.raises(MeshError, match="not closed"):
         check(holed)
-    big = PanelMesh(s.vertices * 1000, s.faces)            # mm read as m
+    big = SolverMesh(s.vertices * 1000, s.faces)            # mm read as m
     assert any("units" in w for w in check(big))
 
 
@@ -108,3 +108,61 @@ def test_rho_is_required():
     from auvmodel.pipeline.bem import solve
     with pytest.raises(AuvModelError, match="density"):
         solve(sphere(1.0, 8, 8), None)
+
+
+def _write_gdf(path, mesh, isx=0, isy=0, grav=9.80665):
+    rows = ["auvmodel test mesh", f"1.0 {grav}", f"{isx} {isy}", str(len(mesh.faces))]
+    for face in mesh.faces:
+        rows += [" ".join(f"{c:.12g}" for c in mesh.vertices[k]) for k in face]
+    path.write_text("\n".join(rows) + "\n")
+    return path
+
+
+def test_stl_without_units_is_refused(tmp_path):
+    from click.testing import CliRunner
+    from auvmodel.cli.main import cli
+    stl = tmp_path / "hull.stl"
+    stl.write_text("solid x\nendsolid x\n")
+    res = CliRunner().invoke(cli, ["added-mass", "--mesh", str(stl), "--rho", "1025"])
+    assert res.exit_code == 1 and "--mesh-units" in res.stderr
+
+
+def test_mesh_command_end_to_end(tmp_path):
+    needs_capytaine()
+    import yaml
+    from click.testing import CliRunner
+    from auvmodel.cli.main import cli
+    from auvmodel.parsers.wamit import read_wamit_1
+    gdf = _write_gdf(tmp_path / "sphere.gdf", sphere(1.0, 24, 40))
+    out, one = tmp_path / "s.yaml", tmp_path / "sphere.1"
+    res = CliRunner().invoke(cli, ["added-mass", "--mesh", str(gdf), "--rho", "1.0",
+                                   "--write-wamit", str(one), "-o", str(out)])
+    assert res.exit_code == 0, res.stderr
+    block = yaml.safe_load(out.read_text())["added_mass"]
+    src = block["sources"]["bem"]
+    assert src["symmetry"] != "none" and src["panels"] == 24 * 40
+    assert block["diagonal"][1] == pytest.approx(SPHERE, rel=0.005)
+    coef = read_wamit_1(one, rho=1.0, length=1.0)
+    a0 = coef.added_mass("zero").values
+    # the .1 file is in WAMIT's z-up axes: T·A·T gives the spec's matrix back
+    np.testing.assert_allclose(np.diag(a0), block["diagonal"], rtol=1e-8)
+
+
+def test_declared_half_mesh(tmp_path):
+    needs_capytaine()
+    from auvmodel.pipeline.added_mass import AddedMassOptions
+    from auvmodel.pipeline.added_mass_mesh import source_from_mesh
+    full = box((0.5, 0.4, 0.3), (10, 8, 6))
+    centres = full.vertices[full.faces].mean(axis=1)
+    half = SolverMesh(full.vertices, full.faces[centres[:, 1] > 0])
+    gdf = _write_gdf(tmp_path / "half.gdf", half, isy=1)
+    s = source_from_mesh(str(gdf), AddedMassOptions(rho=1000.0), None)
+    assert s.block["symmetry"] == "xOz"
+    from auvmodel.pipeline.bem import solve
+    plain = solve(full, 1000.0, symmetry="none")
+    ref = np.diag(plain.added_mass)
+    t = np.diag([1.0, -1, -1, 1, -1, -1])
+    # the same panels solved as a declared half: equal to the 1e-5 the issue sets
+    np.testing.assert_allclose(np.diag(s.matrix), np.diag(t @ plain.added_mass @ t),
+                               rtol=1e-5)
+    assert np.all(ref[:3] > 0)

@@ -1,0 +1,64 @@
+"""``auvmodel added-mass``."""
+from __future__ import annotations
+
+import click
+
+from .common import command_line, guarded, write_output
+
+
+@click.command("added-mass")
+@click.argument("sources", nargs=-1, type=click.Path(dir_okay=False))
+@click.option("--rho", type=float, help="Water density [kg/m^3] (no silent default).")
+@click.option("--length", type=float, help="WAMIT length scale ULEN [m] (else from the .out).")
+@click.option("--format", "format_", metavar="NAME", help="Input format (wamit-1, mcc).")
+@click.option("--units", type=click.Choice(["si", "per-rho"]),
+              help="MCC values: SI, or divided by rho (multiplied back).")
+@click.option("--negative", is_flag=True, help="MCC values are derivatives X_udot < 0.")
+@click.option("--axes", type=click.Choice(["x-forward", "x-aft", "fossen"]),
+              help="Axes of the matrix: z up with x forward (WAMIT) or aft, or Fossen's.")
+@click.option("--limit", type=click.Choice(["zero", "infinite"]), default="zero",
+              show_default=True, help="Which limit the control model uses (A(0) manoeuvring).")
+@click.option("--period", type=float, help="Use the matrix at this wave period [s] instead.")
+@click.option("--frequency-column", is_flag=True,
+              help="Column 1 of the .1 file is frequency [rad/s] (IPEROUT = 2), not period.")
+@click.option("--bodies", type=int, help="Number of bodies in the file.")
+@click.option("--body", type=int, default=1, show_default=True, help="Which body to take.")
+@click.option("--origin-at", nargs=3, type=float, metavar="X Y Z",
+              help="The file's origin relative to the spec's reference point [m, Fossen].")
+@click.option("--symmetrize", is_flag=True, help="Use 1/2 (M + M^T) and report the rest.")
+@click.option("--pair-threshold", type=float, default=1.0, show_default=True,
+              help="Flag pairs with |a_ij - a_ji| / sqrt(a_ii a_jj) above this [%].")
+@click.option("--source", help="Name of the source (one input only).")
+@click.option("--mesh", type=click.Path(exists=True, dir_okay=False),
+              help="Solve a hull mesh with the embedded BEM solver (extra bem).")
+@click.option("--mesh-units", help="Length unit of a mesh file without one (STL: required).")
+@click.option("--mesh-axes", type=click.Choice(["x-forward", "x-aft", "fossen"]),
+              default="x-forward", show_default=True, help="Axes of the mesh (z up unless fossen).")
+@click.option("--symmetry", type=click.Choice(["detect", "none"]), default="detect",
+              show_default=True, help="Use mirror or rotation symmetry found in the mesh.")
+@click.option("--write-wamit", type=click.Path(dir_okay=False),
+              help="Also write the solved matrix as a WAMIT .1 file.")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
+              help="Create or update this spec (its added-mass sources only).")
+@guarded
+def added_mass(sources, rho, length, format_, units, negative, axes, limit, period,
+               frequency_column, bodies, body, origin_at, symmetrize, pair_threshold, source,
+               mesh, mesh_units, mesh_axes, symmetry, write_wamit, out):
+    """Added mass from WAMIT .1 files, MCC matrices or a hull mesh, checked and merged.
+
+    Every matrix is converted to positive added mass in Fossen body axes at the spec's
+    reference point; symmetry and positive definiteness are checked and reported.
+    """
+    from auvmodel.pipeline import spec as specs
+    from auvmodel.pipeline.added_mass_run import run_added_mass
+
+    spec = specs.read_spec_for_update(out) if out else None
+    spec, report = run_added_mass(
+        list(sources), mesh, spec, command_line(), rho=rho, length=length, format=format_,
+        units=units, negative=negative, axes=axes, limit=limit, period=period,
+        column1="frequency" if frequency_column else "period", bodies=bodies, body=body,
+        origin_at=origin_at, symmetrize=symmetrize, pair_threshold=pair_threshold / 100,
+        source=source, mesh_units=mesh_units, mesh_axes=mesh_axes, symmetry=symmetry,
+        write_wamit=write_wamit)
+    write_output(specs.dump(spec), out)
+    click.echo(report, err=True, nl=False)

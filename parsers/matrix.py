@@ -1,0 +1,537 @@
+"""Added-mass, radiation-damping and restoring matrices with their conventions.
+
+A matrix record knows its DOF labels, quantity, frame, reference point, sign form, units,
+source file and the file line of every entry.  Panel codes write nondimensional numbers;
+the exponent k of the length scale and the SI unit of every entry come from the one table
+:data:`SCALING`, keyed by (quantity, row translational?, column translational?), the way
+capytaine keeps WAMIT's k = 3/4/5 in one ``K_LOOKUP``.
+
+Frames and reference points are named constants, never prose: WAMIT's body axes have z up
+(shared reference ``wamit.md`` §1); conversion to Fossen's body frame and moving the
+reference point are pipeline work and use :data:`WAMIT_TO_FOSSEN`.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from typing import Literal, Mapping
+
+import numpy as np
+
+from .errors import ConventionError, ParseError
+from .records import DOFS
+
+Quantity = Literal["added_mass", "radiation_damping", "hydrostatic_restoring"]
+ADDED_MASS: Quantity = "added_mass"
+RADIATION_DAMPING: Quantity = "radiation_damping"
+HYDROSTATIC_RESTORING: Quantity = "hydrostatic_restoring"
+
+#: WAMIT body axes: x as in the geometry file, z vertical positive up, right-handed (y to
+#: port when x points forward); origin at the body-axis origin XBODY (WAMIT manual Ch. 3).
+WAMIT_ZUP = "wamit-zup"
+#: Fossen's body frame: x forward, y starboard, z down (Fossen 2021, Ch. 2).
+FOSSEN_BODY = "fossen-body"
+#: The file does not say which axes it uses (MCC): the pipeline must be told.
+FRAME_UNSTATED = "unstated"
+FRAMES = (WAMIT_ZUP, FOSSEN_BODY, FRAME_UNSTATED)
+
+#: The point WAMIT's modes 4-6 and all its coefficients refer to (WAMIT manual Ch. 3).
+WAMIT_ORIGIN = "WAMIT body-axis origin (XBODY)"
+POINT_UNSTATED = "unstated"
+
+#: diag(T) with A_fossen = T A_wamit T, T = T^-1 (MSS ``wamit2vessel.m``, ``Tscale``).
+WAMIT_TO_FOSSEN = (1.0, -1.0, -1.0, 1.0, -1.0, -1.0)
+
+#: Positive added mass, Fossen's M_A = -[X_udot ...]; every record stores this form.
+SIGN_POSITIVE = "positive"
+#: Hydrodynamic-derivative form (X_udot < 0), as seed 002 eq. 11 prints it.
+SIGN_DERIVATIVE = "derivative"
+
+SI = "SI"
+NONDIMENSIONAL = "nondimensional"
+
+#: PER codes of a WAMIT ``.1`` file (shared reference ``wamit.md`` §2.1): any negative
+#: value is the zero-frequency limit, 0 the infinite-frequency limit, whatever IPEROUT is.
+PER_ZERO_FREQUENCY = -1.0
+PER_INFINITE_FREQUENCY = 0.0
+
+#: (quantity, row translational?, column translational?) -> (k, SI unit).  Dimensional
+#: value = rho L^k x nondimensional, times omega for damping and g for restoring
+#: (WAMIT manual Ch. 3; HydroDyn ``RdtnDim``/``SttcDim``; MSS ``scaleA``).
+SCALING: Mapping[tuple[str, bool, bool], tuple[int, str]] = {
+    (ADDED_MASS, True, True): (3, "kg"),
+    (ADDED_MASS, True, False): (4, "kg.m"),
+    (ADDED_MASS, False, True): (4, "kg.m"),
+    (ADDED_MASS, False, False): (5, "kg.m^2"),
+    (RADIATION_DAMPING, True, True): (3, "kg/s"),
+    (RADIATION_DAMPING, True, False): (4, "kg.m/s"),
+    (RADIATION_DAMPING, False, True): (4, "kg.m/s"),
+    (RADIATION_DAMPING, False, False): (5, "kg.m^2/s"),
+    (HYDROSTATIC_RESTORING, True, True): (2, "N/m"),
+    (HYDROSTATIC_RESTORING, True, False): (3, "N"),
+    (HYDROSTATIC_RESTORING, False, True): (3, "N"),
+    (HYDROSTATIC_RESTORING, False, False): (4, "N.m"),
+}
+
+
+def translational(mode: int) -> bool:
+    """Whether 0-based mode ``mode`` is a translation (surge, sway, heave of its body)."""
+    return mode % 6 < 3
+
+
+def _table(quantity: str, n: int, what: int) -> list[list]:
+    return [[SCALING[(quantity, translational(i), translational(j))][what] for j in range(n)]
+            for i in range(n)]
+
+
+def exponents(quantity: str, n: int) -> np.ndarray:
+    """The exponent k of L for every entry of an n x n matrix (HydroDyn: mode mod 6)."""
+    return np.array(_table(quantity, n, 0), dtype=int)
+
+
+def si_units(quantity: str, n: int) -> tuple[tuple[str, ...], ...]:
+    """The SI unit of every entry of an n x n matrix of ``quantity``."""
+    return tuple(tuple(row) for row in _table(quantity, n, 1))
+
+
+def scale(quantity: str, n: int, rho: float, length: float, omega: float | None = None,
+          gravity: float | None = None) -> np.ndarray:
+    """Factors F with dimensional = F x nondimensional (WAMIT manual Ch. 3).
+
+    A = rho L^k Abar, B = rho omega L^k Bbar, C = rho g L^k Cbar; ``rho`` [kg/m^3],
+    ``length`` = ULEN [m], ``omega`` [rad/s], ``gravity`` [m/s^2].
+    """
+    factor = rho * np.power(float(length), exponents(quantity, n))
+    if quantity == RADIATION_DAMPING:
+        factor = factor * omega
+    elif quantity == HYDROSTATIC_RESTORING:
+        factor = factor * gravity
+    return factor
+
+
+def dof_labels(n: int) -> tuple[str, ...]:
+    """``surge … yaw`` for one body; ``surge1 … yaw2`` for several."""
+    if n == 6:
+        return DOFS
+    return tuple(f"{DOFS[i % 6]}{i // 6 + 1}" for i in range(n))
+
+
+def _ro(a, dtype=float) -> np.ndarray:
+    arr = np.array(a, dtype=dtype, copy=True)
+    arr.setflags(write=False)
+    return arr
+
+
+def check_positive(value, name: str, path: str | None, hint: str) -> float:
+    """A finite positive physical input (rho, L, g), or a ConventionError."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ConventionError(f"{name} = {value!r} is not a number", path, hint=hint) from None
+    if not math.isfinite(v) or v <= 0.0:
+        raise ConventionError(f"{name} = {v!r} must be finite and positive", path, hint=hint)
+    return v
+
+
+@dataclass(frozen=True, eq=False)
+class Matrix6:
+    """A 6N x 6N matrix of one quantity, e.g. the added mass M_A of N bodies.
+
+    ``values`` [SI units of :func:`si_units`, or nondimensional]; ``lines`` holds the file
+    line of every entry (0 = not written, e.g. omitted by a symmetry plane) and ``present``
+    says which entries the file wrote.  ``omega`` [rad/s] is 0 or inf for the zero- and
+    infinite-frequency limits and None for a frequency-independent matrix.
+    """
+    values: np.ndarray
+    quantity: Quantity
+    frame: str
+    reference_point: str
+    units: str
+    source: str
+    format: str
+    lines: np.ndarray
+    present: np.ndarray
+    omega: float | None = None
+    sign: str = SIGN_POSITIVE
+    sign_in_file: str = SIGN_POSITIVE
+    provenance: Mapping[str, str] = field(default_factory=dict)
+
+    def __post_init__(self):
+        values = _ro(self.values)
+        n = values.shape[0] if values.ndim == 2 else 0
+        if values.ndim != 2 or values.shape != (n, n) or n == 0 or n % 6:
+            raise ValueError(f"a Matrix6 is 6N x 6N, not {values.shape}")
+        object.__setattr__(self, "values", values)
+        object.__setattr__(self, "lines", _ro(self.lines, np.int64))
+        object.__setattr__(self, "present", _ro(self.present, bool))
+        object.__setattr__(self, "provenance", dict(self.provenance))
+
+    @property
+    def n(self) -> int:
+        return self.values.shape[0]
+
+    @property
+    def n_bodies(self) -> int:
+        return self.n // 6
+
+    @property
+    def dofs(self) -> tuple[str, ...]:
+        return dof_labels(self.n)
+
+    def unit(self, i: int, j: int) -> str:
+        """The unit of entry (i, j), 0-based."""
+        if self.units != SI:
+            return "-"
+        return SCALING[(self.quantity, translational(i), translational(j))][1]
+
+    def line(self, i: int, j: int) -> int | None:
+        """The file line of entry (i, j), 0-based; None when the file did not write it."""
+        return int(self.lines[i, j]) or None
+
+    def isclose(self, other: "Matrix6", rtol: float = 1e-9, atol: float = 0.0) -> bool:
+        """Same conventions and numerically equal values (numpy ``isclose`` rules)."""
+        same = (self.quantity, self.frame, self.reference_point, self.units, self.sign) == (
+            other.quantity, other.frame, other.reference_point, other.units, other.sign)
+        return bool(same and self.values.shape == other.values.shape
+                    and np.allclose(self.values, other.values, rtol=rtol, atol=atol))
+
+
+@dataclass(frozen=True, eq=False)
+class Block:
+    """The coefficients of one WAMIT period: A, and B for wave frequencies.
+
+    ``omega`` [rad/s]: 0.0 for the zero-frequency limit (PER = -1), ``inf`` for the
+    infinite-frequency limit (PER = 0).  ``b`` is None where the file wrote no damping.
+    """
+    omega: float
+    a: np.ndarray
+    b: np.ndarray | None
+    present: np.ndarray
+    lines: np.ndarray
+
+    def __post_init__(self):
+        object.__setattr__(self, "a", _ro(self.a))
+        if self.b is not None:
+            object.__setattr__(self, "b", _ro(self.b))
+        object.__setattr__(self, "present", _ro(self.present, bool))
+        object.__setattr__(self, "lines", _ro(self.lines, np.int64))
+
+    @property
+    def kind(self) -> Literal["zero", "infinite", "wave"]:
+        return "zero" if self.omega == 0.0 else "infinite" if math.isinf(self.omega) else "wave"
+
+    @property
+    def period(self) -> float:
+        """[s]; inf at the zero-frequency limit, 0 at the infinite-frequency limit."""
+        return math.inf if self.omega == 0.0 else 2.0 * math.pi / self.omega
+
+    @property
+    def first_line(self) -> int:
+        written = self.lines[self.lines > 0]
+        return int(written.min()) if written.size else 0
+
+    def label(self) -> str:
+        return {"zero": "PER = -1 (zero-frequency limit)",
+                "infinite": "PER = 0 (infinite-frequency limit)"}.get(
+            self.kind, f"omega = {self.omega:.6g} rad/s (PER = {self.period:.6g} s)")
+
+    def isclose(self, other: "Block", rtol: float = 1e-9, atol: float = 0.0) -> bool:
+        if (self.b is None) != (other.b is None) or not np.array_equal(self.present,
+                                                                      other.present):
+            return False
+        ok = math.isclose(self.omega, other.omega, rel_tol=rtol) and np.allclose(
+            self.a, other.a, rtol=rtol, atol=atol)
+        return bool(ok and (self.b is None or np.allclose(self.b, other.b, rtol=rtol,
+                                                           atol=atol)))
+
+
+@dataclass(frozen=True, eq=False)
+class HydroCoefficients:
+    """Added mass and radiation damping of a WAMIT ``.1`` file (or ``.out`` tables).
+
+    ``units`` is ``nondimensional`` as the file wrote it (Abar = A / rho L^k, Bbar =
+    B / rho omega L^k), or ``SI`` after :meth:`dimensional`, which records ``rho``
+    [kg/m^3] and ``length`` = ULEN [m].  ``blocks`` are the wave frequencies, ascending
+    omega, whatever order the file used.  Axes and origin: :data:`WAMIT_ZUP`,
+    :data:`WAMIT_ORIGIN`.
+    """
+    path: str
+    format: str
+    n_dof: int
+    units: str
+    zero: Block | None
+    infinite: Block | None
+    blocks: tuple[Block, ...]
+    rho: float | None = None
+    length: float | None = None
+    frame: str = WAMIT_ZUP
+    reference_point: str = WAMIT_ORIGIN
+    column1: Literal["period", "frequency"] = "period"
+    header: str | None = None
+    provenance: Mapping[str, str] = field(default_factory=dict)
+
+    def __post_init__(self):
+        object.__setattr__(self, "blocks", tuple(sorted(self.blocks, key=lambda b: b.omega)))
+        object.__setattr__(self, "provenance", dict(self.provenance))
+
+    @property
+    def n_bodies(self) -> int:
+        return self.n_dof // 6
+
+    @property
+    def dofs(self) -> tuple[str, ...]:
+        return dof_labels(self.n_dof)
+
+    @property
+    def omegas(self) -> np.ndarray:
+        """[rad/s] of the wave-frequency blocks, ascending."""
+        return _ro([b.omega for b in self.blocks])
+
+    @property
+    def periods(self) -> np.ndarray:
+        """[s] of the wave-frequency blocks (descending, as omega ascends)."""
+        return _ro([b.period for b in self.blocks])
+
+    def all_blocks(self) -> tuple[Block, ...]:
+        return tuple(b for b in (self.zero, self.infinite) if b is not None) + self.blocks
+
+    def block(self, at: Literal["zero", "infinite"] | float) -> Block:
+        """The block at a limit (``"zero"``, ``"infinite"``) or at omega [rad/s] (rtol 1e-9)."""
+        if at in ("zero", "infinite"):
+            found = self.zero if at == "zero" else self.infinite
+        else:
+            found = next((b for b in self.blocks if math.isclose(b.omega, float(at),
+                                                                 rel_tol=1e-9)), None)
+        if found is None:
+            have = [b.label() for b in self.all_blocks()]
+            more = " …" if len(have) > 6 else ""
+            raise ParseError(f"no block at {at!r} in this file", self.path,
+                             hint=f"the file has {', '.join(have[:6])}{more}")
+        return found
+
+    def _matrix(self, block: Block, quantity: Quantity, values) -> Matrix6:
+        return Matrix6(values, quantity, self.frame, self.reference_point, self.units,
+                       self.path, self.format, block.lines, block.present, block.omega,
+                       provenance=self.provenance)
+
+    def added_mass(self, at: Literal["zero", "infinite"] | float = "infinite") -> Matrix6:
+        """The added-mass matrix at a limit or at omega [rad/s]."""
+        block = self.block(at)
+        return self._matrix(block, ADDED_MASS, block.a)
+
+    def damping(self, at: float) -> Matrix6:
+        """The radiation-damping matrix at omega [rad/s]."""
+        block = self.block(at)
+        if block.b is None:
+            raise ParseError(f"the {block.label()} block has no damping", self.path,
+                             block.first_line, hint="damping exists at wave frequencies only")
+        return self._matrix(block, RADIATION_DAMPING, block.b)
+
+    def _rescaled(self, rho: float, length: float, inverse: bool) -> tuple[Block, ...]:
+        out = []
+        for blk in self.all_blocks():
+            fa = scale(ADDED_MASS, self.n_dof, rho, length)
+            b = None
+            if blk.b is not None and blk.kind == "wave":
+                fb = scale(RADIATION_DAMPING, self.n_dof, rho, length, blk.omega)
+                b = blk.b / fb if inverse else blk.b * fb
+            elif blk.b is not None and inverse:
+                b = blk.b
+            out.append(Block(blk.omega, blk.a / fa if inverse else blk.a * fa, b,
+                             blk.present, blk.lines))
+        return tuple(out)
+
+    def _with_blocks(self, blocks: tuple[Block, ...], **changes) -> "HydroCoefficients":
+        zero = next((b for b in blocks if b.kind == "zero"), None)
+        inf = next((b for b in blocks if b.kind == "infinite"), None)
+        waves = tuple(b for b in blocks if b.kind == "wave")
+        return replace(self, zero=zero, infinite=inf, blocks=waves, **changes)
+
+    def dimensional(self, rho: float | None, length: float | None,
+                    provenance: Mapping[str, str] | None = None) -> "HydroCoefficients":
+        """SI coefficients: A = rho L^k Abar [kg, kg.m, kg.m^2], B = rho omega L^k Bbar
+        [kg/s, kg.m/s, kg.m^2/s] (WAMIT manual Ch. 3; k from :data:`SCALING`).
+
+        ``rho`` [kg/m^3] and ``length`` = ULEN [m] have no default.  Damping written at
+        the limits (a rare fifth column) is dropped: B is 0 at both limits.
+        """
+        if self.units != NONDIMENSIONAL:
+            raise ConventionError("the coefficients are already dimensional", self.path,
+                                  hint="call dimensional() on the file's own record")
+        if rho is None:
+            raise ConventionError(
+                "the water density rho is unknown: WAMIT numeric files are nondimensional "
+                "(A / rho L^k) and do not contain it", self.path,
+                hint="give it (rho=1025 [kg/m^3], CLI --rho 1025) or pass the run's .out "
+                     "(out=RUN.out) when it prints 'Water density'")
+        if length is None:
+            raise ConventionError(
+                "the length scale ULEN is unknown: WAMIT numeric files do not contain it",
+                self.path, hint="give it (length=1.0 [m], CLI --length) or pass the run's "
+                                ".out (out=RUN.out, 'Length scale:') or .gdf (gdf=BODY.gdf)")
+        rho = check_positive(rho, "rho", self.path, "give the water density in kg/m^3")
+        length = check_positive(length, "length (ULEN)", self.path, "give ULEN in metres")
+        prov = dict(self.provenance) | dict(provenance or {})
+        return self._with_blocks(self._rescaled(rho, length, False), units=SI, rho=rho,
+                                 length=length, provenance=prov)
+
+    def nondimensional(self) -> "HydroCoefficients":
+        """The inverse of :meth:`dimensional`, with the rho and L it recorded."""
+        if self.units == NONDIMENSIONAL:
+            return self
+        return self._with_blocks(self._rescaled(self.rho, self.length, True),
+                                 units=NONDIMENSIONAL, rho=None, length=None)
+
+    def isclose(self, other: "HydroCoefficients", rtol: float = 1e-9,
+                atol: float = 0.0) -> bool:
+        """Same conventions, same blocks and numerically equal coefficients."""
+        mine, theirs = self.all_blocks(), other.all_blocks()
+        same = (self.n_dof, self.units, self.frame, self.reference_point) == (
+            other.n_dof, other.units, other.frame, other.reference_point)
+        return same and len(mine) == len(theirs) and all(
+            a.kind == b.kind and a.isclose(b, rtol, atol) for a, b in zip(mine, theirs))
+
+    @classmethod
+    def from_arrays(cls, *, zero=None, infinite=None, omegas=(), a=(), b=(),
+                    units: str = SI, rho: float | None = None, length: float | None = None,
+                    present=None, path: str = "<arrays>", format: str = "arrays",
+                    frame: str = WAMIT_ZUP, reference_point: str = WAMIT_ORIGIN,
+                    ) -> "HydroCoefficients":
+        """Coefficients from arrays (e.g. a BEM run), for :func:`~.wamit.write_wamit_1`.
+
+        ``zero``/``infinite``: n x n added mass at the limits; ``omegas`` [rad/s] with
+        ``a`` and ``b`` of shape (len(omegas), n, n); ``present``: n x n mask of the
+        entries a file would write (default all).
+        """
+        arrays = [m for m in (zero, infinite) if m is not None] + list(a)
+        if not arrays:
+            raise ValueError("no coefficients given")
+        n = np.asarray(arrays[0]).shape[0]
+        mask = np.ones((n, n), bool) if present is None else np.asarray(present, bool)
+        none = np.zeros((n, n), np.int64)
+        blocks = [Block(0.0, zero, None, mask, none)] if zero is not None else []
+        if infinite is not None:
+            blocks.append(Block(math.inf, infinite, None, mask, none))
+        blocks += [Block(float(w), aw, bw, mask, none) for w, aw, bw in zip(omegas, a, b)]
+        rec = cls(path, format, n, NONDIMENSIONAL, None, None, (), frame=frame,
+                  reference_point=reference_point)
+        rec = rec._with_blocks(tuple(blocks), units=units, rho=rho, length=length)
+        if units == SI:
+            check_positive(rho, "rho", path, "give the density used for the SI values")
+            check_positive(length, "length", path, "give the length scale ULEN in metres")
+        return rec
+
+
+@dataclass(frozen=True, eq=False)
+class WamitRun:
+    """What a WAMIT ``.out`` says about its run (shared reference ``wamit.md`` §2.4).
+
+    Lengths are in metres (converted with the unit GRAV implies); ``depth`` [m] is inf for
+    infinite depth; ``rho`` [kg/m^3] is None when the ``.out`` does not print it.  Per body:
+    ``xbody`` (XBODY, YBODY, ZBODY [m], PHIBODY [deg]), ``volumes`` (VOLX, VOLY, VOLZ)
+    [m^3], ``buoyancy_centre`` and ``gravity_centre`` [m, body axes], ``restoring``: the
+    nondimensional C(i, j) printed, keyed by 1-based (i, j).  ``coefficients``: the
+    added-mass and damping tables, nondimensional.  ``lines``: file line of each scalar.
+    """
+    path: str
+    version: str | None
+    method: str | None
+    gdf_files: tuple[str, ...]
+    gravity: float | None
+    length: float | None
+    length_unit: str | None
+    depth: float | None
+    rho: float | None
+    symmetry: tuple[str, ...]
+    xbody: tuple[tuple[float, ...], ...]
+    volumes: tuple[tuple[float, ...], ...]
+    buoyancy_centre: tuple[tuple[float, ...], ...]
+    gravity_centre: tuple[tuple[float, ...], ...]
+    restoring: tuple[Mapping[tuple[int, int], float], ...]
+    coefficients: HydroCoefficients | None
+    lines: Mapping[str, int] = field(default_factory=dict)
+    format: str = "wamit-out"
+
+    @property
+    def n_bodies(self) -> int | None:
+        return len(self.gdf_files) or len(self.xbody) or None
+
+
+@dataclass(frozen=True, eq=False)
+class PanelMesh:
+    """Low-order WAMIT geometry: quadrilateral panels, a triangle repeats a vertex.
+
+    ``vertices`` (n, 4, 3) [m], WAMIT body axes (z up, relative to XBODY), numbered
+    counter-clockwise seen from the fluid, so (v3 - v1) x (v4 - v2) points into the fluid
+    (WAMIT manual Ch. 3; checked against ``tanker.out`` volumes).  ``isx``/``isy`` = 1: the
+    x = 0 / y = 0 plane is a symmetry plane and only x >= 0 / y >= 0 is described.
+    ``ulen`` [m], ``gravity`` [m/s^2]; ``length_unit``: the unit the file's numbers are in.
+    ``lines``: file line where each panel starts.
+    """
+    path: str
+    header: str
+    ulen: float
+    gravity: float
+    length_unit: str
+    isx: int
+    isy: int
+    vertices: np.ndarray
+    lines: np.ndarray
+    format: str = "wamit-gdf"
+
+    def __post_init__(self):
+        object.__setattr__(self, "vertices", _ro(self.vertices).reshape(-1, 4, 3))
+        object.__setattr__(self, "lines", _ro(self.lines, np.int64))
+
+    @property
+    def n_panels(self) -> int:
+        return self.vertices.shape[0]
+
+    @property
+    def triangles(self) -> np.ndarray:
+        """Mask of the panels with a repeated vertex."""
+        v = self.vertices
+        return np.any([np.all(v[:, k] == v[:, (k + 1) % 4], axis=1) for k in range(4)], axis=0)
+
+    def full(self) -> "PanelMesh":
+        """The whole body: mirrored about the symmetry planes, vertex order reversed."""
+        v, lines = self.vertices, self.lines
+        for flag, sign in ((self.isx, (-1.0, 1.0, 1.0)), (self.isy, (1.0, -1.0, 1.0))):
+            if flag:
+                v = np.concatenate([v, v[:, ::-1] * np.array(sign)])
+                lines = np.concatenate([lines, lines])
+        return replace(self, isx=0, isy=0, vertices=v, lines=lines)
+
+    def in_plane(self, z: float, tol: float = 1e-6) -> np.ndarray:
+        """Mask of the panels lying in the plane z [m] (interior free-surface "lid" panels
+        of an IRR = 1 run lie in the waterplane; exclude them from the wetted surface)."""
+        return np.all(np.abs(self.vertices[:, :, 2] - z) <= tol, axis=1)
+
+    def without(self, mask) -> "PanelMesh":
+        keep = ~np.asarray(mask, bool)
+        return replace(self, vertices=self.vertices[keep], lines=self.lines[keep])
+
+    def _triangles(self):
+        v = self.full().vertices
+        for a, b, c in ((0, 1, 2), (0, 2, 3)):          # exact for flat triangles
+            yield (0.5 * np.cross(v[:, b] - v[:, a], v[:, c] - v[:, a]),
+                   (v[:, a] + v[:, b] + v[:, c]) / 3.0)
+
+    def volumes(self, waterline_z: float = 0.0) -> tuple[float, float, float]:
+        """(VOLX, VOLY, VOLZ) [m^3] of the whole body by the divergence theorem, the surface
+        closed by the plane z = ``waterline_z`` [m] (WAMIT ``.out`` "Volumes")."""
+        tot = np.zeros(3)
+        for s, c in self._triangles():
+            tot += (np.sum(s[:, 0] * c[:, 0]), np.sum(s[:, 1] * c[:, 1]),
+                    np.sum(s[:, 2] * (c[:, 2] - waterline_z)))
+        return tuple(float(x) for x in tot)
+
+    def isclose(self, other: "PanelMesh", rtol: float = 1e-9, atol: float = 0.0) -> bool:
+        """Same symmetry flags and numerically equal vertices [m]."""
+        return bool((self.isx, self.isy) == (other.isx, other.isy)
+                    and self.vertices.shape == other.vertices.shape
+                    and np.allclose(self.vertices, other.vertices, rtol=rtol, atol=atol))
+
+    def waterplane_area(self) -> float:
+        """[m^2] of the whole body: minus the z component of the wetted area vector."""
+        return float(-sum(np.sum(s[:, 2]) for s, _ in self._triangles()))
