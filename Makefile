@@ -47,9 +47,11 @@ test: $(STAMP) $(BEMSTAMP)
 	$(PY) -m pytest
 	$(BEMPY) -m pytest
 
-bench: $(STAMP)
+bench: $(STAMP) $(BEMSTAMP)
 	$(PY) benchmarks/bench_parse.py
 	$(PY) benchmarks/bench_help.py
+	$(PY) benchmarks/bench_wamit.py
+	OMP_NUM_THREADS=1 $(BEMPY) benchmarks/bench_bem.py
 
 # Regenerate the CISCREA and bad-input fixtures (deterministic) and the exact-text goldens.
 fixtures: $(STAMP)

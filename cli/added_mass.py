@@ -59,6 +59,6 @@ def added_mass(sources, rho, length, format_, units, negative, axes, limit, peri
         column1="frequency" if frequency_column else "period", bodies=bodies, body=body,
         origin_at=origin_at, symmetrize=symmetrize, pair_threshold=pair_threshold / 100,
         source=source, mesh_units=mesh_units, mesh_axes=mesh_axes, symmetry=symmetry,
-        write_wamit=write_wamit)
+        write_wamit=write_wamit, progress=lambda msg: click.echo(msg, err=True))
     write_output(specs.dump(spec), out)
     click.echo(report, err=True, nl=False)

@@ -77,3 +77,7 @@ class ConvergenceWarning(AuvModelWarning):
 
 class AssumptionWarning(AuvModelWarning):
     """A value was assumed because the input did not state it; it is recorded in provenance."""
+
+
+class MatrixWarning(AuvModelWarning):
+    """A mass-like matrix is asymmetric beyond the threshold or not positive definite."""

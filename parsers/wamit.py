@@ -253,10 +253,13 @@ def read_wamit_1(path: str | Path, *, rho: float | None = None, length: float | 
     rho, length, bodies, prov, _ = _physical(path, rho, length, out, gdf, bodies,
                                              not nondimensional)
     n_dof = None if bodies is None else 6 * int(bodies)
-    text = read_text(path)
-    rows, header = _rows_1(path, text, column1, n_dof)
-    rec = assemble(path, "wamit-1", rows, n_dof=n_dof, require=require, column1=column1,
-                   header=header, text=text.splitlines())
+    from .wamit_fast import read_fast
+    rec = read_fast(path, column1, n_dof, require)
+    if rec is None:             # anything unusual: the line-by-line reader names the line
+        text = read_text(path)
+        rows, header = _rows_1(path, text, column1, n_dof)
+        rec = assemble(path, "wamit-1", rows, n_dof=n_dof, require=require, column1=column1,
+                       header=header, text=text.splitlines())
     return rec if nondimensional else rec.dimensional(rho, length, prov)
 
 

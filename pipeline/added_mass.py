@@ -19,7 +19,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from auvmodel.parsers import registry
-from auvmodel.parsers.errors import AssumptionWarning, AuvModelError, ConventionError, SpecError
+from auvmodel.parsers.errors import (AssumptionWarning, AuvModelError, ConventionError,
+                                     MatrixWarning, SpecError)
 from auvmodel.parsers.matrix import FOSSEN_BODY, WAMIT_ZUP, HydroCoefficients, Matrix6
 
 from . import matrix_checks as mc
@@ -147,6 +148,11 @@ def source_from_file(path: str, opts: AddedMassOptions) -> AddedMassSource:
         at = (2 * math.pi / opts.period) if opts.period else opts.limit
         matrix6: Matrix6 = coef.added_mass(at)
         extra, notes = _limits_note(coef, opts.body, path)
+        axes = _axes_for(matrix6.frame, opts, path)
+        for label, blk in (("zero", coef.zero), ("infinite", coef.infinite)):
+            if blk is not None:          # both limits are kept, in the spec's frame
+                extra.setdefault("limits", {})[label] = _to_spec_frame(
+                    _body_block(blk.a, opts.body, path), axes, opts.origin_at)[0].tolist()
         extra.update({"rho": coef.rho, "length": coef.length,
                       "limit": opts.limit if not opts.period else None,
                       "period": opts.period})
@@ -212,7 +218,31 @@ def update_spec(spec: dict | None, sources: list[AddedMassSource], command: str,
     notes = [n for s in sources for n in s.notes]
     for n in notes:
         warnings.warn(n, AssumptionWarning, stacklevel=2)
+    for s in sources:
+        c = s.block["checks"]
+        if c["symmetry"]["flagged"]:
+            i, j = c["symmetry"]["worst_pair"]
+            warnings.warn(f"added-mass source {s.name}: pair {i}-{j} is asymmetric by "
+                          f"{c['symmetry']['worst_relative_percent']:.3g} %", MatrixWarning,
+                          stacklevel=2)
+        if not c["positive_definite"]:
+            warnings.warn(f"added-mass source {s.name} is not positive definite (smallest "
+                          f"eigenvalue of its symmetric part "
+                          f"{c['eigenvalues_of_symmetric_part'][0]:.4g}); a simulator export "
+                          "of it will be refused", MatrixWarning, stacklevel=2)
+    refresh_totals(out)
     assumed = [f"added-mass source {s.name}: matrix about the file's origin (no --origin-at)"
                for s in sources if s.block["conventions"]["transfer"]["assumed"]]
     specs.record_command(out, command, assumed)
     return out
+
+
+def refresh_totals(spec: dict) -> None:
+    """M = M_RB + M_A and the effective inertia per DOF, when the spec has both blocks."""
+    rb, am = spec.get("rigid_body"), spec.get("added_mass")
+    if not rb or not am or rb.get("mass_matrix") is None or am.get("matrix") is None:
+        return
+    total = np.array(rb["mass_matrix"]) + np.array(am["matrix"])
+    am["total_mass_matrix"] = total.tolist()
+    am["effective_inertia"] = dict(zip(("surge", "sway", "heave", "roll", "pitch", "yaw"),
+                                       np.diag(total).tolist()))

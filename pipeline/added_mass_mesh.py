@@ -57,14 +57,24 @@ def read_mesh(path: str, mesh_units: str | None) -> tuple[SolverMesh, tuple[str,
 
 def source_from_mesh(path: str, opts: AddedMassOptions, mesh_units: str | None,
                      mesh_axes: str = "x-forward", symmetry: str = "detect",
-                     write_wamit: str | None = None) -> AddedMassSource:
+                     write_wamit: str | None = None, progress=None) -> AddedMassSource:
+    """``progress(message)`` is told before and after the solve (it can take minutes)."""
+    import time
+
     from .bem import solve
     if opts.rho is None:
         raise AuvModelError("the fluid density is needed to solve for added mass",
                             hint="give --rho (e.g. 1025 for sea water)")
     mesh, planes, fmt = read_mesh(path, mesh_units)
+    if progress:
+        progress(f"solving {path}: {len(mesh.faces)} panels"
+                 + (f", declared symmetry {'+'.join(planes)}" if planes else ""))
+    start = time.perf_counter()
     result = solve(mesh, opts.rho, (0.0, 0.0, 0.0),
                    "declared" if planes else symmetry, planes)
+    if progress:
+        progress(f"solved in {time.perf_counter() - start:.1f} s (symmetry: "
+                 f"{result.symmetry})")
     a_mesh = result.added_mass
     if write_wamit:
         # ULEN 1 m unless given: the file's numbers are then plainly A / rho

@@ -11,7 +11,7 @@ from .added_mass import AddedMassOptions, source_from_file, update_spec
 
 def run_added_mass(files: list[str], mesh: str | None, spec: dict | None, command: str,
                    mesh_units=None, mesh_axes="x-forward", symmetry="detect",
-                   write_wamit=None, **options) -> tuple[dict, str]:
+                   write_wamit=None, progress=None, **options) -> tuple[dict, str]:
     opts = AddedMassOptions(**options)
     if not files and not mesh:
         raise AuvModelError("no added-mass source", hint="give WAMIT/MCC files or --mesh")
@@ -28,7 +28,7 @@ def run_added_mass(files: list[str], mesh: str | None, spec: dict | None, comman
     if mesh:
         from .added_mass_mesh import source_from_mesh
         sources.append(source_from_mesh(mesh, opts, mesh_units, mesh_axes, symmetry,
-                                        write_wamit))
+                                        write_wamit, progress))
     names = [s.name for s in sources]
     if len(set(names)) != len(names):
         raise AuvModelError(f"two inputs give the source name {names}",

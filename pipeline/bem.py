@@ -49,6 +49,12 @@ def _capytaine():
 
 
 def _solve(cpt, mesh, rotation_center, rho) -> np.ndarray:
+    from .capytaine_geometry import fast_geometry
+    with fast_geometry():
+        return _solve_problems(cpt, mesh, rotation_center, rho)
+
+
+def _solve_problems(cpt, mesh, rotation_center, rho) -> np.ndarray:
     body = cpt.FloatingBody(mesh=mesh, dofs=cpt.rigid_body_dofs(
         rotation_center=tuple(map(float, rotation_center))))
     gf = cpt.Delhommeau(tabulation_nr=0, tabulation_nz=0, tabulation_cache_dir=None)

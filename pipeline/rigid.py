@@ -65,5 +65,7 @@ def put_rigid_body(spec: dict | None, command: str, rho=None, g=None, **kwargs) 
     if old and old.get("owner") not in (None, OWNER):
         raise SpecError(f"the rigid-body block belongs to `auvmodel {old['owner']}`")
     out["rigid_body"] = rigid_body_block(rho=fluid.get("rho"), g=fluid.get("g"), **kwargs)
+    from .added_mass import refresh_totals
+    refresh_totals(out)
     specs.record_command(out, command, [])
     return out

@@ -513,3 +513,34 @@ def test_write_one_matrix_as_both_limits(tmp_path):
     assert_allclose(T @ back.added_mass("zero").values @ T, MA1, rtol=1e-14, atol=1e-16)
     assert_array_equal(back.zero.a, back.infinite.a)
     assert back.zero.present.all() and back.infinite.lines[0, 0] == 37
+
+
+def _same(a, b) -> bool:
+    return a.n_dof == b.n_dof and a.header == b.header and len(a.all_blocks()) == len(
+        b.all_blocks()) and all(x.isclose(y, rtol=0) and np.array_equal(x.lines, y.lines)
+                                for x, y in zip(a.all_blocks(), b.all_blocks()))
+
+
+@pytest.mark.parametrize("name", ["ciscrea_ma1.1"])
+def test_fast_and_line_by_line_paths_agree(name):
+    from auvmodel.parsers.wamit import _rows_1, assemble
+    from auvmodel.parsers.wamit_fast import read_fast
+    from auvmodel.parsers.textfile import read_text
+    path = str(FIXTURES / "wamit" / name)
+    fast = read_fast(path, "period", None, ())
+    text = read_text(path)
+    rows, header = _rows_1(path, text, "period", None)
+    slow = assemble(path, "wamit-1", rows, header=header, text=text.splitlines())
+    assert fast is not None and _same(fast, slow)
+
+
+def test_fast_path_agrees_on_the_corpus(corpus_wamit):
+    from auvmodel.parsers.wamit import _rows_1, assemble
+    from auvmodel.parsers.wamit_fast import read_fast
+    from auvmodel.parsers.textfile import read_text
+    for path in (corpus_wamit / "mss_semisub" / "semisub.1", corpus_wamit / "wecsim_sphere" / "sphere.1"):
+        fast = read_fast(str(path), "period", None, ())
+        text = read_text(path)
+        rows, header = _rows_1(str(path), text, "period", None)
+        slow = assemble(str(path), "wamit-1", rows, header=header, text=text.splitlines())
+        assert fast is not None and _same(fast, slow)
