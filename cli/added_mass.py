@@ -10,6 +10,10 @@ from .common import command_line, guarded, write_output
 @click.argument("sources", nargs=-1, type=click.Path(dir_okay=False))
 @click.option("--rho", type=float, help="Water density [kg/m^3] (no silent default).")
 @click.option("--length", type=float, help="WAMIT length scale ULEN [m] (else from the .out).")
+@click.option("--out", "out_file", type=click.Path(exists=True, dir_okay=False),
+              help="The WAMIT run's .out: rho (when printed), ULEN, number of bodies.")
+@click.option("--gdf", type=click.Path(exists=True, dir_okay=False),
+              help="The WAMIT run's .gdf: ULEN.")
 @click.option("--format", "format_", metavar="NAME", help="Input format (wamit-1, mcc).")
 @click.option("--units", type=click.Choice(["si", "per-rho"]),
               help="MCC values: SI, or divided by rho (multiplied back).")
@@ -41,7 +45,7 @@ from .common import command_line, guarded, write_output
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
               help="Create or update this spec (its added-mass sources only).")
 @guarded
-def added_mass(sources, rho, length, format_, units, negative, axes, limit, period,
+def added_mass(sources, rho, length, out_file, gdf, format_, units, negative, axes, limit, period,
                frequency_column, bodies, body, origin_at, symmetrize, pair_threshold, source,
                mesh, mesh_units, mesh_axes, symmetry, write_wamit, out):
     """Added mass from WAMIT .1 files, MCC matrices or a hull mesh, checked and merged.
@@ -54,7 +58,8 @@ def added_mass(sources, rho, length, format_, units, negative, axes, limit, peri
 
     spec = specs.read_spec_for_update(out) if out else None
     spec, report = run_added_mass(
-        list(sources), mesh, spec, command_line(), rho=rho, length=length, format=format_,
+        list(sources), mesh, spec, command_line(), rho=rho, length=length, out=out_file,
+        gdf=gdf, format=format_,
         units=units, negative=negative, axes=axes, limit=limit, period=period,
         column1="frequency" if frequency_column else "period", bodies=bodies, body=body,
         origin_at=origin_at, symmetrize=symmetrize, pair_threshold=pair_threshold / 100,

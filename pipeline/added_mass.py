@@ -51,6 +51,8 @@ class AddedMassOptions:
     symmetrize: bool = False
     pair_threshold: float = 0.01
     source: str | None = None
+    out: str | None = None                 # WAMIT .out of the run (rho, ULEN, bodies)
+    gdf: str | None = None                 # WAMIT geometry (ULEN)
 
 
 @dataclass(frozen=True, eq=False)
@@ -143,7 +145,7 @@ def source_from_file(path: str, opts: AddedMassOptions) -> AddedMassSource:
     extra: dict = {}
     if fmt.name == "wamit-1":
         coef = fmt.reader(path, rho=opts.rho, length=opts.length, column1=opts.column1,
-                          bodies=opts.bodies,
+                          bodies=opts.bodies, out=opts.out, gdf=opts.gdf,
                           require=() if opts.period else (opts.limit,))
         at = (2 * math.pi / opts.period) if opts.period else opts.limit
         matrix6: Matrix6 = coef.added_mass(at)

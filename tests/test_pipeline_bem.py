@@ -166,3 +166,32 @@ def test_declared_half_mesh(tmp_path):
     np.testing.assert_allclose(np.diag(s.matrix), np.diag(t @ plain.added_mass @ t),
                                rtol=1e-5)
     assert np.all(ref[:3] > 0)
+
+
+def test_stl_in_millimetres(tmp_path):
+    needs_capytaine()
+    pytest.importorskip("meshio", reason="meshio (bem extra) reads STL")
+    from click.testing import CliRunner
+    import yaml
+    from auvmodel.cli.main import cli
+    mesh = sphere(1.0, 24, 40)
+    tris = []
+    for f in mesh.faces:                       # quads → two triangles, poles → one
+        a, b, c, d = f
+        tris.append((a, b, c))
+        if c != d:
+            tris.append((a, c, d))
+    rows = ["solid s"]
+    for t in tris:
+        p = mesh.vertices[list(t)] * 1000.0     # written in mm, as CAD exports are
+        n = np.cross(p[1] - p[0], p[2] - p[0])
+        rows += [f"facet normal {n[0]:.9g} {n[1]:.9g} {n[2]:.9g}", "outer loop"]
+        rows += [f"vertex {x:.9g} {y:.9g} {z:.9g}" for x, y, z in p]
+        rows += ["endloop", "endfacet"]
+    stl = tmp_path / "sphere.stl"
+    stl.write_text("\n".join(rows + ["endsolid s"]) + "\n")
+    res = CliRunner().invoke(cli, ["added-mass", "--mesh", str(stl), "--mesh-units", "mm",
+                                   "--rho", "1.0"])
+    assert res.exit_code == 0, res.stderr
+    diag = yaml.safe_load(res.stdout)["added_mass"]["diagonal"]
+    assert diag[1] == pytest.approx(SPHERE, rel=0.01)      # triangulated: within 1 %
