@@ -26,6 +26,8 @@ COMMANDS = {
                   "Linear 6-DOF state space with its uncertainty box; YAML/JSON and MATLAB."),
     "simulate": ("auvmodel.cli.simulate", "simulate",
                  "Simulate the nonlinear 6-DOF model (and its linear and compensated forms)."),
+    "experiment": ("auvmodel.cli.experiment", "experiment",
+                   "Experiment sources: pool runs timed by camera, free-decay tests."),
     "history": ("auvmodel.cli.history", "history",
                 "Converged value of one run's monitor history."),
     "formats": ("auvmodel.cli.formats", "formats", "List the input formats auvmodel reads."),

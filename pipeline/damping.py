@@ -234,7 +234,7 @@ def _table_sweeps(table: Table, path: str, opts: FitDampingOptions) -> list[Drag
 
 def update_spec(spec: dict | None, results: list[SourceResult], command: str,
                 spec_rho: float | None = None, reference_point: dict | None = None,
-                vehicle: str | None = None) -> dict:
+                vehicle: str | None = None, owner: str = OWNER) -> dict:
     """Put the sources into ``spec`` (a new one when ``None``) and re-merge their DOFs."""
     assumptions = [a for r in results for a in r.assumptions]
     if spec is None:
@@ -254,7 +254,7 @@ def update_spec(spec: dict | None, results: list[SourceResult], command: str,
     for r in results:
         require_moment_point(r.dof, r.moment_point, ref, r.block["inputs"][0]["path"])
     for r in results:
-        specs.put_damping_source(spec, r.dof, r.name, r.block, OWNER)
+        specs.put_damping_source(spec, r.dof, r.name, r.block, owner)
     for dof in dict.fromkeys(r.dof for r in results):
         specs.remerge(spec, dof)
     specs.record_command(spec, command, assumptions)

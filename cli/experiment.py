@@ -1,0 +1,50 @@
+"""``auvmodel experiment``: pool runs and free-decay tests."""
+from __future__ import annotations
+
+import click
+
+from .common import command_line, guarded, parse_added_mass, write_output
+
+
+@click.group("experiment")
+def experiment():
+    """Experiment sources: pool runs timed by camera, free-decay tests."""
+
+
+@experiment.command("pool")
+@click.argument("log", type=click.Path(dir_okay=False))
+@click.option("--thrust-table", type=click.Path(dir_okay=False),
+              help="Bollard-thrust table for runs logged with a command.")
+@click.option("--deduction", is_flag=True,
+              help="Apply the table's thrust deduction (bollard thrust overstates it).")
+@click.option("--transient", is_flag=True,
+              help="Simulate each run from rest and solve for the damping that reproduces "
+                   "the crossing times (needs frame_thrust_on or runup, and M + M_A).")
+@click.option("--inertia", multiple=True, metavar="DOF=VALUE",
+              help="M + M_A of a DOF [kg | kg m^2] (else from the spec).")
+@click.option("--tether-quadratic", type=float, default=0.0,
+              help="Known cable drag c in c·v|v| [N s^2/m^2], subtracted from the thrust.")
+@click.option("--thrust-sigma", type=float, default=0.0,
+              help="Relative uncertainty of the thrust table [%].")
+@click.option("--model", type=click.Choice(["both", "linear", "quadratic", "auto"]),
+              default="both", show_default=True)
+@click.option("--source", default="pool", show_default=True, help="Name of the source.")
+@click.option("--rho", type=float, help="Density of the pool water [kg/m^3].")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
+              help="Create or update this spec (its experiment sources only).")
+@click.option("-q", "--quiet", is_flag=True, help="No report on stderr.")
+@guarded
+def pool(log, thrust_table, deduction, transient, inertia, tether_quadratic, thrust_sigma,
+         model, source, rho, out, quiet):
+    """Steady speed against thrust from a camera-timing log, fitted like a CFD sweep."""
+    from auvmodel.pipeline import spec as specs
+    from auvmodel.pipeline.experiment_pool import experiment_pool
+    from auvmodel.pipeline.report import damping_report
+
+    spec = specs.read_spec_for_update(out) if out else None
+    spec, results = experiment_pool(log, thrust_table, spec, command_line(), source, model,
+                                    deduction, transient, parse_added_mass(inertia),
+                                    tether_quadratic, thrust_sigma / 100, rho=rho)
+    write_output(specs.dump(spec), out)
+    if not quiet:
+        click.echo(damping_report(spec, sorted({r.dof for r in results})), err=True, nl=False)
