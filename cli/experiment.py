@@ -32,10 +32,12 @@ def experiment():
 @click.option("--rho", type=float, help="Density of the pool water [kg/m^3].")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
               help="Create or update this spec (its experiment sources only).")
+@click.option("--plot", type=click.Path(dir_okay=False),
+              help="PNG of thrust against speed with the fits (extra plot).")
 @click.option("-q", "--quiet", is_flag=True, help="No report on stderr.")
 @guarded
 def pool(log, thrust_table, deduction, transient, inertia, tether_quadratic, thrust_sigma,
-         model, source, rho, out, quiet):
+         model, source, rho, plot, out, quiet):
     """Steady speed against thrust from a camera-timing log, fitted like a CFD sweep."""
     from auvmodel.pipeline import spec as specs
     from auvmodel.pipeline.experiment_pool import experiment_pool
@@ -45,6 +47,10 @@ def pool(log, thrust_table, deduction, transient, inertia, tether_quadratic, thr
     spec, results = experiment_pool(log, thrust_table, spec, command_line(), source, model,
                                     deduction, transient, parse_added_mass(inertia),
                                     tether_quadratic, thrust_sigma / 100, rho=rho)
+    dofs = sorted({r.dof for r in results})
+    if plot:
+        from auvmodel.pipeline.plot import plot_damping
+        plot_damping(spec, plot, dofs)
     write_output(specs.dump(spec), out)
     if not quiet:
-        click.echo(damping_report(spec, sorted({r.dof for r in results})), err=True, nl=False)
+        click.echo(damping_report(spec, dofs), err=True, nl=False)

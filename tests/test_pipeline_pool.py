@@ -106,9 +106,12 @@ def test_transient_correction_needs_the_start(tmp_path):
 def test_experiment_pool_command(tmp_path):
     log = write_log(tmp_path, both=True, runup=0.5, transient=True, fps=100)
     out = tmp_path / "spec.yaml"
+    png = tmp_path / "pool.png"
     res = CliRunner().invoke(cli, ["experiment", "pool", str(log), "--transient",
-                                   "--inertia", f"surge={M}", "-o", str(out), "-q"])
+                                   "--inertia", f"surge={M}", "-o", str(out), "-q",
+                                   "--plot", str(png)])
     assert res.exit_code == 0, res.stderr
+    assert png.read_bytes()[:4] == b"\x89PNG"
     src = yaml.safe_load(out.read_text())["damping"]["surge"]["sources"]["pool"]
     assert src["owner"] == "experiment" and src["kind"] == "experiment"
     assert set(src["directions"]) == {"positive", "negative"}
