@@ -58,6 +58,7 @@ fixtures: $(STAMP)
 	$(PY) tools/make_fixtures.py
 	$(PY) tools/make_added_mass_fixtures.py
 	$(PY) tools/make_experiment_fixtures.py
+	$(PY) tools/make_mesh_fixtures.py
 
 goldens: $(STAMP)
 	$(PY) tools/make_goldens.py

@@ -195,3 +195,16 @@ def test_stl_in_millimetres(tmp_path):
     assert res.exit_code == 0, res.stderr
     diag = yaml.safe_load(res.stdout)["added_mass"]["diagonal"]
     assert diag[1] == pytest.approx(SPHERE, rel=0.01)      # triangulated: within 1 %
+
+
+@pytest.mark.parametrize("name,extra,match", [
+    ("mesh-inverted.gdf", [], "normals point inwards"),
+    ("mesh-hole.gdf", [], "12 edge(s) belong to one panel only"),
+    ("mesh-no-units.stl", [], "--mesh-units")])
+def test_bad_mesh_fixtures(name, extra, match):
+    from click.testing import CliRunner
+    from auvmodel.cli.main import cli
+    from conftest import BAD
+    res = CliRunner().invoke(cli, ["added-mass", "--mesh", str(BAD / name), "--rho", "1025",
+                                   *extra])
+    assert res.exit_code == 1 and match in res.stderr and name in res.stderr
