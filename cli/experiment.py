@@ -54,3 +54,40 @@ def pool(log, thrust_table, deduction, transient, inertia, tether_quadratic, thr
     write_output(specs.dump(spec), out)
     if not quiet:
         click.echo(damping_report(spec, dofs), err=True, nl=False)
+
+
+@experiment.command("decay")
+@click.argument("tracks", nargs=-1, type=click.Path(dir_okay=False))
+@click.option("--setup", "setup_path", required=True, type=click.Path(dir_okay=False),
+              help="The rig file (auvmodel_decay_setup: 1).")
+@click.option("--ratio", type=float,
+              help="L_full / L_model: scale the added mass to full size (R^3, R^4, R^5).")
+@click.option("--rho-full", type=float, help="Full-scale water density [kg/m^3].")
+@click.option("--select", type=click.Choice(["all", "lowest-error"]), default="all",
+              show_default=True, help="Mean of all runs, or seed 002's lowest-error group.")
+@click.option("--coupling", type=click.Choice(["neglected", "subtracted"]),
+              default="neglected", show_default=True,
+              help="What the pendulum identifies, A11 l^2 + 2 A15 l + A55: keep or subtract.")
+@click.option("--damping", type=click.Choice(["both", "linear", "quadratic"]),
+              default="both", show_default=True, help="Damping terms of the decay equation.")
+@click.option("--source", default="decay", show_default=True, help="Name of the experiment.")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
+              help="Create or update this spec (its added-mass experiments only).")
+@guarded
+def decay(tracks, setup_path, ratio, rho_full, select, coupling, damping, source, out):
+    """Added mass and damping from free-decay tracks of a pendulum or torsion rig."""
+    import yaml
+
+    from auvmodel.pipeline import spec as specs
+    from auvmodel.pipeline.experiment_decay import experiment_decay
+
+    spec = specs.read_spec_for_update(out) if out else None
+    spec, analysis = experiment_decay(list(tracks), setup_path, spec, command_line(), source,
+                                      ratio, rho_full, select, coupling, damping)
+    write_output(specs.dump(spec), out)
+    block = spec["added_mass"]["experiments"][source]
+    summary = {k: block[k] for k in ("dof", "added_mass", "damping_linear",
+                                     "damping_quadratic", "period", "zeta") if k in block}
+    if "scaled" in block:
+        summary["scaled"] = block["scaled"]
+    click.echo(yaml.safe_dump(summary, sort_keys=False), err=True, nl=False)

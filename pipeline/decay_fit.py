@@ -22,20 +22,27 @@ interpolation between frames, slope of crossing time against crossing index),
 """
 from __future__ import annotations
 
+import math
 import warnings
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, Sequence
 
 import numpy as np
 from scipy import integrate, optimize, signal, stats
 
-from auvmodel.parsers.errors import FitError, FitWarning
+from auvmodel.parsers.errors import AuvModelWarning, FitError, FitWarning
 
 Damping = Literal["both", "linear", "quadratic"]
+Select = Literal["all", "lowest-error"]
 PARAMETERS = ("added_mass", "damping_linear", "damping_quadratic", "theta0", "omega0",
               "offset")
 MIN_POINTS = 12                 # finite frames a decay fit needs (6 parameters, 2 per each)
 PROMINENCE = 0.02               # an extreme must stand out by this share of the θ range
+
+
+class DecayWarning(AuvModelWarning):
+    """A free-decay result is doubtful: walls or free surface near, non-physical inertia,
+    a selection rule that hides an amplitude dependence."""
 
 
 @dataclass(frozen=True)
@@ -140,8 +147,15 @@ def cross_check(t, theta) -> CrossCheck:
     hi, _ = signal.find_peaks(theta, prominence=prom)
     lo, _ = signal.find_peaks(-theta, prominence=prom)
     ext = np.sort(np.concatenate([hi, lo]))
-    if len(ext) >= 2:
-        offset = float(np.mean(0.5 * (theta[ext[:-1]] + theta[ext[1:]])))
+    if len(ext) and ext[0] > 0 and abs(theta[0] - theta[ext[0]]) > prom and (
+            (ext[0] in lo) == (theta[0] > theta[ext[0]])):
+        ext = np.concatenate([[0], ext])           # the release: the record starts at rest
+    if len(ext) >= 3:
+        # (e₋ + 2e + e₊)/4 cancels the decay between neighbouring extremes
+        offset = float(np.mean(0.25 * (theta[ext[:-2]] + 2 * theta[ext[1:-1]]
+                                       + theta[ext[2:]])))
+    elif len(ext) == 2:
+        offset = float(0.5 * (theta[ext[0]] + theta[ext[1]]))
     else:
         offset = float(theta[-1]) if len(theta) else 0.0
     x = theta - offset
@@ -216,7 +230,7 @@ def fit_ode(t, theta, rig: RigTerms, damping: Damping = "both",
     sse = float(resid @ resid)
     dof_t = n - p
     s2 = sse / dof_t
-    jac = sol.jac * scale[active]
+    jac = sol.jac / scale[active]            # d r / d x = (d r / d z) / scale
     try:
         cov = s2 * np.linalg.inv(jac.T @ jac)
     except np.linalg.LinAlgError:
@@ -255,6 +269,101 @@ def _solve(t, theta, rig, guess, scale, active) -> _Solution:
         return np.where(np.isfinite(r), r, 1e3)
 
     z0 = guess[active] / scale[active]
-    res = optimize.least_squares(residual, z0, method="lm", diff_step=1e-7, xtol=1e-12,
+    res = optimize.least_squares(residual, z0, method="lm", x_scale=1.0, xtol=1e-12,
                                  ftol=1e-12, gtol=1e-12, max_nfev=4000)
-    return _Solution(phys(res.x), res.fun, res.jac)
+    # the covariance needs an accurate Jacobian: central differences with steps well
+    # above the integration tolerance (lm's own forward differences are not)
+    jac = np.empty((len(t), len(z0)))
+    for k in range(len(z0)):
+        h = 1e-5 * max(abs(res.x[k]), 0.1)
+        up, down = res.x.copy(), res.x.copy()
+        up[k] += h
+        down[k] -= h
+        jac[:, k] = (residual(up) - residual(down)) / (2 * h)
+    return _Solution(phys(res.x), residual(res.x), jac)
+
+
+# --- several runs ------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class RunValues:
+    """What the run summary needs of one run (a DecayRun, or a published table row)."""
+    added_mass: float
+    rms: float
+    group_value: float                       # speed or amplitude the runs are grouped by
+    kc: float | None = None
+    label: str = ""
+
+
+def _groups(values: Sequence[float], tolerance: float) -> list[list[int]]:
+    order = np.argsort(values)
+    groups: list[list[int]] = []
+    for k in order:
+        if groups and abs(values[k] - values[groups[-1][0]]) <= tolerance * abs(
+                values[groups[-1][0]]):
+            groups[-1].append(int(k))
+        else:
+            groups.append([int(k)])
+    return groups
+
+
+def _mean_block(x) -> dict:
+    x = np.asarray(x, float)
+    n = len(x)
+    out = {"mean": float(x.mean()), "n": n}
+    if n > 1:
+        sd = float(x.std(ddof=1))
+        half = float(stats.t.ppf(0.975, n - 1)) * sd / math.sqrt(n)
+        out.update({"std": sd, "spread_percent": 100 * sd / abs(x.mean()),
+                    "ci95": [out["mean"] - half, out["mean"] + half],
+                    "range": [float(x.min()), float(x.max())]})
+    return out
+
+
+def summarize_runs(runs: Sequence[RunValues], select: Select = "all",
+                   tolerance: float = 0.05) -> dict:
+    """Per-group means (groups: ``group_value`` within ``tolerance`` relative), the all-run
+    mean and spread, the trend with KC (or with the group value when KC is unknown), and the
+    nominal: the all-run mean, or with ``select="lowest-error"`` seed 002's rule, the group
+    of lowest mean RMS (DecayWarning: it hides the amplitude dependence)."""
+    if not runs:
+        raise FitError("no decay runs to summarise")
+    am = np.array([r.added_mass for r in runs])
+    groups = []
+    for idx in _groups([r.group_value for r in runs], tolerance):
+        g = _mean_block(am[idx])
+        g.update({"group_value": float(np.mean([runs[k].group_value for k in idx])),
+                  "rms_mean": float(np.mean([runs[k].rms for k in idx])),
+                  "runs": [runs[k].label or str(k) for k in idx]})
+        kcs = [runs[k].kc for k in idx]
+        if all(v is not None for v in kcs):
+            g["kc"] = float(np.mean(kcs))
+        groups.append(g)
+    all_runs = _mean_block(am)
+    use_kc = all(r.kc is not None for r in runs)
+    xs = np.array([r.kc if use_kc else r.group_value for r in runs], float)
+    trend = {"against": "KC" if use_kc else "group value"}
+    if len(np.unique(xs)) >= 2:
+        res = stats.linregress(xs, am)
+        change = res.slope * (xs.max() - xs.min()) / abs(am.mean())
+        trend.update({"slope": float(res.slope), "slope_stderr": float(res.stderr),
+                      "intercept": float(res.intercept),
+                      "change_percent_over_range": float(100 * change),
+                      "between_groups_percent": float(100 * (max(g["mean"] for g in groups)
+                                                             - min(g["mean"] for g in groups))
+                                                      / abs(am.mean()))})
+    nominal = dict(all_runs, rule="all-run mean")
+    if select == "lowest-error":
+        best = min(groups, key=lambda g: g["rms_mean"])
+        nominal = dict(best, rule="lowest-error group (seed 002 Tables 8a–d)")
+        dev = 100 * (best["mean"] - all_runs["mean"]) / abs(all_runs["mean"])
+        nominal["differs_from_all_runs_percent"] = float(dev)
+        if len(groups) > 1:
+            warnings.warn(f"the lowest-error group's added mass {best['mean']:.4g} differs by "
+                          f"{dev:+.1f} % from the all-run mean {all_runs['mean']:.4g}: the "
+                          "selection hides the amplitude dependence", DecayWarning,
+                          stacklevel=2)
+    elif select != "all":
+        raise ValueError(f"select must be 'all' or 'lowest-error', not {select!r}")
+    return {"per_amplitude": groups, "all_runs": all_runs, "trend": trend,
+            "nominal": nominal, "select": select}

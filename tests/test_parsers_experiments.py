@@ -527,10 +527,10 @@ def test_pendulum_setup_fixture():
     s = registry.read(path)
     assert (s.dof, s.rig, s.rho, s.frame_rate, s.y_up, s.pivot) == (
         "surge", "pendulum", 998.2, 30.0, True, (0.0, 0.0))
-    assert (s.rod.length, s.rod.mass, s.rod.inertia, s.rod.cg_from_pivot) == (0.5, 0.08,
-                                                                              0.00667, 0.25)
-    assert (s.model.mass, s.model.displaced_volume, s.model.cb_from_pivot) == (0.6, 5.5e-4,
-                                                                                0.515)
+    assert (s.rod.length, s.rod.mass, s.rod.inertia, s.rod.cg_from_pivot) == (0.5, 0.05,
+                                                                              0.00417, 0.25)
+    assert (s.model.mass, s.model.displaced_volume, s.model.cb_from_pivot) == (1.6, 5.5e-4,
+                                                                                0.30)
     assert (s.scale.metres_per_unit, s.spring_constant, s.tank.depth) == (1.0, None, 0.5)
     assert s.tank.clearances == {"bottom": 0.10, "wall": 0.08}
     assert (s.lines["rod.length"], s.lines["model.mass"], s.lines["fluid.rho"]) == (10, 12, 4)
@@ -541,7 +541,7 @@ def test_pendulum_setup_fixture():
 def test_torsion_setup_fixture():
     s = registry.read(DECAY / "setup_yaw.yaml")
     assert (s.rig, s.dof, s.spring_constant, s.rod, s.pivot, s.rho) == (
-        "torsion", "yaw", 0.12, None, None, 1025.0)
+        "torsion", "yaw", 0.31, None, None, 1025.0)
     assert s.scale.points == ((120.0, 440.0), (520.0, 440.0))
     assert s.scale.metres_per_unit == pytest.approx(0.001, rel=1e-15)
     assert registry.read(s.track_file).track().unit == "px"

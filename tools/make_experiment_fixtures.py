@@ -165,13 +165,13 @@ track: {file: surge_tracker.txt, name: mass_A}
 y_up: true
 scale: {factor: 1.0}          # Tracker calibrated the track in metres
 pivot: [0.0, 0.0]             # [m] Tracker origin put on the pivot
-rod: {length: "500 mm", mass: 0.080, inertia: 0.00667, cg_from_pivot: 0.25}
+rod: {length: "500 mm", mass: 0.050, inertia: 0.00417, cg_from_pivot: 0.25}
 model:
-  mass: 0.600                 # [kg]
+  mass: 1.600                 # [kg]
   inertia: 0.0012             # [kg m^2] about its CG
   displaced_volume: 5.5e-4    # [m^3]
-  cg_from_pivot: 0.52         # [m]
-  cb_from_pivot: 0.515        # [m]
+  cg_from_pivot: 0.30         # [m]
+  cb_from_pivot: 0.30         # [m]
 tank: {length: 0.60, width: 0.40, depth: 0.50, clearances: {bottom: 0.10, wall: 0.08}}
 notes: synthetic, see README.md
 """
@@ -184,7 +184,7 @@ fluid: {rho: 1025.0}
 frame_rate: 30.0
 track: {file: yaw_track.csv}
 scale: {points: [[120.0, 440.0], [520.0, 440.0]], distance: 0.40}   # [px], [m]
-spring: {torsion_constant: 0.12}      # [N m/rad]
+spring: {torsion_constant: 0.31}      # [N m/rad]
 model: {mass: 0.600, inertia: 0.0035}
 """
 
@@ -262,8 +262,13 @@ CRLF) with a `frame` column. `multi_tracker.txt`: a `#multi:` block, tracks "mas
 file line 7), 8 rows.
 
 `setup_surge.yaml`: pendulum rig, fresh water ρ = 998.2 kg/m³, rod 500 mm (written with
-its unit), 0.080 kg, 0.00667 kg·m² about the pivot; model 0.600 kg, 0.0012 kg·m²,
-5.5e-4 m³, CG 0.52 m and CB 0.515 m below the pivot; tank 0.60 × 0.40 × 0.50 m.
+its unit; the marker is at its end), 0.050 kg, 0.00417 kg·m² about the pivot; model
+1.600 kg, 0.0012 kg·m² about its CG, 5.5e-4 m³, CG and CB 0.30 m below the pivot; tank
+0.60 × 0.40 × 0.50 m. The rig and the motion agree: K = g(1.6·0.30 − 998.2·5.5e-4·0.30
++ 0.05·0.25) = 3.2146 N·m/rad, dry inertia I = 0.00417 + 0.0012 + 1.6·0.30² = 0.14937 kg·m²,
+ωn² = 17.5741 (rad/s)², so I + m_a·l² = K/ωn² = 0.18292 with l = 0.30 m: **m_a ≈ 0.373 kg**
+and linear damping b₁ = 2ζ√(K·(I + m_a l²))/l² ≈ **0.682 N·s/m** (b₂ = 0; the closed form is
+the small-angle pendulum, so a fit of the full sin θ equation is within about 1 % of these).
 
 ## Torsion yaw (`setup_yaw.yaml`, `yaw_track.csv`)
 
@@ -271,7 +276,9 @@ A marker 200 px from the spin axis at (320, 240) px seen from above, image y dow
 (`# y_up: false`), ψ(k) = 0.5·exp(−0.3·k/30)·cos(2πk/24), frames 0…29, frame 12 not
 digitised (NaN, line 15). Frame 0: x = 320 + 200·cos 0.5 = 495.52 px, y = 240 + 200·sin 0.5
 = 335.89 px. Scale from two points 400 px apart that are 0.40 m apart: 0.001 m/px.
-Torsion spring 0.12 N·m/rad, sea water ρ = 1025 kg/m³.
+Torsion spring 0.31 N·m/rad, sea water ρ = 1025 kg/m³; model inertia 0.0035 kg·m². The
+motion has ωd = 2π/0.8 s and σ = 0.3 /s, so ωn² = ωd² + σ² = 61.775 and I + m_a = 0.31/61.775
+= 0.0050182: **m_a ≈ 0.00152 kg·m²**, linear damping 2σ(I + m_a) ≈ 0.00301 N·m·s/rad.
 """
 
 BAD_README = """\
