@@ -71,10 +71,12 @@ def pool(log, thrust_table, deduction, transient, inertia, tether_quadratic, thr
 @click.option("--damping", type=click.Choice(["both", "linear", "quadratic"]),
               default="both", show_default=True, help="Damping terms of the decay equation.")
 @click.option("--source", default="decay", show_default=True, help="Name of the experiment.")
+@click.option("--plot", type=click.Path(dir_okay=False),
+              help="PNG of the tracked angle and the fitted decay (extra plot).")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
               help="Create or update this spec (its added-mass experiments only).")
 @guarded
-def decay(tracks, setup_path, ratio, rho_full, select, coupling, damping, source, out):
+def decay(tracks, setup_path, ratio, rho_full, select, coupling, damping, source, plot, out):
     """Added mass and damping from free-decay tracks of a pendulum or torsion rig."""
     import yaml
 
@@ -84,6 +86,9 @@ def decay(tracks, setup_path, ratio, rho_full, select, coupling, damping, source
     spec = specs.read_spec_for_update(out) if out else None
     spec, analysis = experiment_decay(list(tracks), setup_path, spec, command_line(), source,
                                       ratio, rho_full, select, coupling, damping)
+    if plot:
+        from auvmodel.pipeline.plot import plot_decay
+        plot_decay(analysis.runs, plot)
     write_output(specs.dump(spec), out)
     block = spec["added_mass"]["experiments"][source]
     summary = {k: block[k] for k in ("dof", "added_mass", "damping_linear",

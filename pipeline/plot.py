@@ -63,3 +63,36 @@ def plot_damping(spec: dict, path: str | Path, dofs: list[str] | None = None) ->
     fig.savefig(buf, format="png", dpi=110)
     plt.close(fig)
     write_atomic(path, buf.getvalue())
+
+
+def plot_decay(runs, path: str | Path) -> None:
+    """Each decay record: the tracked angle and the fitted solution, with the residuals."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        raise AuvModelError("plotting needs matplotlib",
+                            hint="install the plot extra: pip install 'auvmodel[plot]'") from None
+    import io
+
+    fig, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True,
+                             gridspec_kw={"height_ratios": [3, 1]})
+    for k, run in enumerate(runs):
+        t, theta = run.angle.t, run.angle.theta
+        line, = axes[0].plot(t, theta, ".", ms=3, label=f"track {k + 1}")
+        axes[0].plot(t, run.fit.theta_fit, "-", lw=1, color=line.get_color(),
+                     label=f"fit: m_a {run.added_mass.value:.4g}")
+        axes[1].plot(t, run.fit.residuals, ".", ms=2, color=line.get_color())
+    axes[0].set_ylabel("angle [rad]")
+    axes[0].set_title(f"free decay ({runs[0].dof}, {runs[0].rig})")
+    axes[0].legend(fontsize=7)
+    axes[1].set_ylabel("residual [rad]")
+    axes[1].set_xlabel("t [s]")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100)
+    plt.close(fig)
+    write_atomic(path, buf.getvalue())

@@ -336,10 +336,12 @@ def test_experiment_decay_command_writes_beside_the_matrix(tmp_path):
     from click.testing import CliRunner
     from auvmodel.cli.main import cli
     out = tmp_path / "s.yaml"
+    png = tmp_path / "decay.png"
     res = CliRunner().invoke(cli, ["experiment", "decay", "--setup",
                                    str(DECAY / "setup_surge.yaml"), "--ratio", "3",
-                                   "-o", str(out)])
+                                   "-o", str(out), "--plot", str(png)])
     assert res.exit_code == 0, res.stderr
+    assert png.read_bytes()[:4] == b"\x89PNG"
     exp = _yaml.safe_load(out.read_text())["added_mass"]["experiments"]["decay"]
     assert exp["owner"] == "experiment" and exp["kind"] == "free-decay"
     assert exp["added_mass"]["value"] == pytest.approx(0.373, rel=0.03)
