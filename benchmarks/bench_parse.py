@@ -1,17 +1,20 @@
 """Benchmark: reading a 1,000,000-row STAR-CCM+ monitor history.
 
-Reports the ratio of auvmodel's reader (detection, header, units, fast path, row-line
-check) to a bare ``pandas.read_csv`` of the same file, both measured in this run.
+Reports the ratio of the medians of auvmodel's reader (detection, header, units, fast
+path, row-line check) and a bare ``pandas.read_csv`` of the same file, interleaved in this
+run.
 Target: ≤ 1.5×.
 """
 from __future__ import annotations
 
-import statistics
+import os
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(__file__))
+from _report import interleaved, line, ratio  # noqa: E402
 
 ROWS = 1_000_000
 OUT = Path(__file__).resolve().parent.parent / "bench-out"
@@ -28,15 +31,6 @@ def make_history(path: Path) -> None:
                    delimiter=",")
 
 
-def best_of(fn, n=5) -> float:
-    times = []
-    for _ in range(n):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), statistics.median(times)
-
-
 def main() -> int:
     import pandas as pd
 
@@ -49,12 +43,12 @@ def main() -> int:
     table = registry.read(path)
     assert table.n_rows == ROWS and table.format == "starccm-csv"
     assert table.line_of_row(ROWS - 1) == ROWS + 1
-    base_min, base_med = best_of(lambda: pd.read_csv(path))
-    ours_min, ours_med = best_of(lambda: registry.read(path))
+    t = interleaved({"pandas": lambda: pd.read_csv(path),
+                     "ours": lambda: registry.read(path)}, 7)
     print(f"parse {ROWS:,}-row STAR-CCM+ history ({path.stat().st_size / 1e6:.1f} MB)")
-    print(f"  pandas.read_csv   best {base_min:.3f} s  median {base_med:.3f} s")
-    print(f"  auvmodel reader   best {ours_min:.3f} s  median {ours_med:.3f} s")
-    print(f"  ratio (best)      {ours_min / base_min:.2f}x   (target <= 1.5x)")
+    print(line("pandas.read_csv", t["pandas"]))
+    print(line("auvmodel reader", t["ours"]))
+    print(ratio("ratio (median)", t["ours"], t["pandas"], "<= 1.5x"))
     return 0
 
 

@@ -10,7 +10,8 @@ from auvmodel.parsers.records import ROTATIONAL
 from .atomic import write_atomic
 
 
-def plot_damping(spec: dict, path: str | Path, dofs: list[str] | None = None) -> None:
+def pyplot():
+    """matplotlib's pyplot on the Agg backend, or a clear error naming the extra."""
     try:
         import matplotlib
         matplotlib.use("Agg")
@@ -18,9 +19,25 @@ def plot_damping(spec: dict, path: str | Path, dofs: list[str] | None = None) ->
     except ImportError:
         raise AuvModelError("plotting needs matplotlib",
                             hint="install the plot extra: pip install 'auvmodel[plot]'") from None
+    return plt
+
+
+def save(fig, path: str | Path, dpi: int = 110) -> None:
+    """The figure as a PNG, written atomically, and closed."""
     import io
 
+    plt = pyplot()
+    fig.tight_layout()
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi)
+    plt.close(fig)
+    write_atomic(path, buf.getvalue())
+
+
+def plot_damping(spec: dict, path: str | Path, dofs: list[str] | None = None) -> None:
     import numpy as np
+
+    plt = pyplot()
 
     entries = [(d, e) for d, e in spec["damping"].items() if not dofs or d in dofs]
     if not entries:
@@ -58,24 +75,12 @@ def plot_damping(spec: dict, path: str | Path, dofs: list[str] | None = None) ->
         ax.set_title(dof)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
-    fig.tight_layout()
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110)
-    plt.close(fig)
-    write_atomic(path, buf.getvalue())
+    save(fig, path)
 
 
 def plot_decay(runs, path: str | Path) -> None:
     """Each decay record: the tracked angle and the fitted solution, with the residuals."""
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        raise AuvModelError("plotting needs matplotlib",
-                            hint="install the plot extra: pip install 'auvmodel[plot]'") from None
-    import io
-
+    plt = pyplot()
     fig, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True,
                              gridspec_kw={"height_ratios": [3, 1]})
     for k, run in enumerate(runs):
@@ -91,8 +96,4 @@ def plot_decay(runs, path: str | Path) -> None:
     axes[1].set_xlabel("t [s]")
     for ax in axes:
         ax.grid(alpha=0.3)
-    fig.tight_layout()
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=100)
-    plt.close(fig)
-    write_atomic(path, buf.getvalue())
+    save(fig, path, dpi=100)

@@ -64,16 +64,8 @@ def run_simulation(v: Vehicle, thrust, schedule, duration, dt, compare, plot) ->
 
 
 def _plot(runs, path):
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        raise AuvModelError("plotting needs matplotlib",
-                            hint="install the plot extra: pip install 'auvmodel[plot]'") from None
-    import io
-
-    from .atomic import write_atomic
+    from .plot import pyplot, save
+    plt = pyplot()
     fig, axes = plt.subplots(2, 3, figsize=(11, 5.5), sharex=True)
     for k, ax in enumerate(axes.flat):
         for m, (t, _, nu) in runs.items():
@@ -83,8 +75,4 @@ def _plot(runs, path):
     axes[0, 0].legend(fontsize=7)
     for ax in axes[1]:
         ax.set_xlabel("t [s]")
-    fig.tight_layout()
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=100)
-    plt.close(fig)
-    write_atomic(path, buf.getvalue())
+    save(fig, path, dpi=100)

@@ -29,13 +29,6 @@ POOL, DECAY = FIXTURES / "pool", FIXTURES / "decay"
 FAMILIES = ("thrust-table", "timing-log", "track", "decay-setup")
 FORMATS = {n: f for n, f in registry.formats().items() if f.family in FAMILIES}
 
-@pytest.fixture
-def corpus_tracking():
-    folder = CORPUS / "tracking"
-    if not folder.is_dir():
-        pytest.skip(f"corpus folder {folder} is absent (it sits beside the repository as "
-                    "../shared/corpus; set AUVMODEL_SHARED to point elsewhere)")
-    return folder
 
 
 @pytest.fixture(scope="module")

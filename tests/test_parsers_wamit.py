@@ -25,13 +25,6 @@ from conftest import BAD, CORPUS, FIXTURES
 
 
 
-@pytest.fixture
-def corpus_wamit():
-    folder = CORPUS / "wamit"
-    if not folder.is_dir():
-        pytest.skip(f"corpus folder {folder} is absent (it sits beside the repository as "
-                    "../shared/corpus; set AUVMODEL_SHARED to point elsewhere)")
-    return folder
 
 
 T = np.diag(WAMIT_TO_FOSSEN)
