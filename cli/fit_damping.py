@@ -29,12 +29,12 @@ from .common import DOF_CHOICE, command_line, guarded, parse_units, write_output
 @click.option("--rho", type=float, help="Fluid density of the inputs [kg/m^3].")
 @click.option("--kind", type=click.Choice(["cfd", "experiment"]),
               help="What the inputs are (default cfd).")
-@click.option("--window", type=int, default=100, show_default=True,
-              help="Convergence window [samples].")
-@click.option("--flat-tol", type=float, default=0.5, show_default=True,
-              help="Largest (max - min)/|mean| over the window [%].")
-@click.option("--drift-tol", type=float, default=0.1, show_default=True,
-              help="Largest drift over the window relative to |mean| [%].")
+@click.option("--window", type=int,
+              help="Convergence window [samples] (default 100, or the sweep file's).")
+@click.option("--flat-tol", type=float,
+              help="Largest (max - min)/|mean| over the window [%] (default 0.5).")
+@click.option("--drift-tol", type=float,
+              help="Largest drift over the window relative to |mean| [%] (default 0.1).")
 @click.option("--abs-tol", type=float, help="Absolute tolerance for near-zero monitors.")
 @click.option("--scale", type=float, help="Below this |mean| the absolute tolerance applies.")
 @click.option("--force-unconverged", is_flag=True, help="Use runs that have not converged.")
@@ -60,7 +60,7 @@ def fit_damping(files, dof, source, format_, units, column, model, velocity, for
     to stdout; inputs are never modified.
     """
     from auvmodel.pipeline import spec as specs
-    from auvmodel.pipeline.convergence import Criteria
+    from auvmodel.pipeline.convergence import criteria_from_options
     from auvmodel.pipeline.damping import FitDampingOptions, fit_damping as run
     from auvmodel.pipeline.report import damping_report
 
@@ -69,7 +69,7 @@ def fit_damping(files, dof, source, format_, units, column, model, velocity, for
         model=model, conventions={"velocity": velocity, "force": force_sign, "axes": axes,
                                   "moment_point": moment_point},
         rho=rho, kind=kind, force_unconverged=force_unconverged,
-        criteria=Criteria(window, flat_tol / 100, drift_tol / 100, abs_tol, scale))
+        criteria=criteria_from_options(window, flat_tol, drift_tol, abs_tol, scale))
     existing = specs.read_spec_for_update(out) if out else None
     ref = None if reference_point is None else {
         "name": reference_name, "position": list(reference_point), "assumed": False,

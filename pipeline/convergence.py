@@ -33,6 +33,20 @@ class Criteria:
             raise ValueError("the convergence window needs at least 3 samples")
 
 
+def criteria_from_options(window=None, flat_tol_percent=None, drift_tol_percent=None,
+                          abs_tol=None, scale=None) -> Criteria | None:
+    """Criteria from command-line values [%], or None when none was given (so that a sweep
+    file's own ``convergence:`` settings, or the defaults, apply)."""
+    given = (window, flat_tol_percent, drift_tol_percent, abs_tol, scale)
+    if all(v is None for v in given):
+        return None
+    d = Criteria()
+    return Criteria(d.window if window is None else window,
+                    d.rel_range if flat_tol_percent is None else flat_tol_percent / 100,
+                    d.rel_drift if drift_tol_percent is None else drift_tol_percent / 100,
+                    abs_tol, scale)
+
+
 @dataclass(frozen=True)
 class ConvergedValue:
     value: float

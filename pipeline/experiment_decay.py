@@ -24,8 +24,11 @@ def experiment_decay(tracks: list[str], setup_path: str, spec: dict | None, comm
             setup.track_name if setup.track_name else None) for t in tracks]
     else:
         records = [None]                          # the track the setup names
-    values = None
     am = (spec or {}).get("added_mass") or {}
+    values = None
+    if coupling == "subtracted":
+        values = _coupling_values(setup.dof, am, ratio, setup.path,
+                                  (spec or {}).get("fluid", {}).get("rho"), setup.rho)
     runs = [analyse_decay(setup, tr, damping=damping, coupling=coupling,
                           coupling_values=values) for tr in records]
     panel = None
@@ -46,3 +49,20 @@ def experiment_decay(tracks: list[str], setup_path: str, spec: dict | None, comm
                              "it, not merged into it; its damping is at model scale")
     specs.record_command(out, command, [])
     return out, analysis
+
+
+def _coupling_values(dof: str, am: dict, ratio: float | None, path: str,
+                     rho_full: float | None, rho_model: float) -> dict[str, float]:
+    """The coupling terms at model scale from the spec's (full-scale) panel-code matrix."""
+    from .decay import COUPLED
+    from .matrix_checks import scale
+    if am.get("matrix") is None or ratio is None:
+        raise AuvModelError("--coupling subtracted needs the spec's added-mass matrix and "
+                            "--ratio to bring it to model scale", path,
+                            hint="write the panel-code matrix with `auvmodel added-mass` first")
+    model = scale(np.array(am["matrix"], float), 1.0 / ratio, rho_full, rho_model)
+    out = {}
+    for name in COUPLED[dof][:2]:
+        i, j = int(name[1]) - 1, int(name[2]) - 1
+        out[name] = float(model[i, j])
+    return out

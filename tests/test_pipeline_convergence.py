@@ -140,3 +140,20 @@ def test_fluent_runs_need_their_units(tmp_path):
         sweep_from_file(registry.read(path))
     ok = sweep_from_file(registry.read(path), units={"fz": "N"})
     assert "given by the user" in " ".join(ok.assumptions)
+
+
+def test_sweep_file_criteria_apply_unless_the_command_line_says_otherwise(tmp_path):
+    from auvmodel.pipeline.convergence import criteria_from_options
+    assert criteria_from_options() is None
+    c = criteria_from_options(flat_tol_percent=1.0)
+    assert (c.window, c.rel_range, c.rel_drift) == (100, 0.01, 0.001)
+    src = (CISCREA / "starccm" / "surge.yaml").read_text().replace(
+        "file: surge/", f"file: {CISCREA / 'starccm' / 'surge'}/")
+    strict = tmp_path / "strict.yaml"
+    strict.write_text(src.replace("runs:", "convergence: {rel_range: 1.0e-5}\nruns:"))
+    with pytest.raises(FitError):                       # every run fails the file's 1e-5
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            sweep_from_file(registry.read(strict), criteria_from_options())
+    loose = sweep_from_file(registry.read(strict), criteria_from_options(flat_tol_percent=0.5))
+    assert len(loose.speeds) == 5

@@ -351,3 +351,26 @@ def test_experiment_decay_command_writes_beside_the_matrix(tmp_path):
     bad = CliRunner().invoke(cli, ["experiment", "decay", str(BAD / "track-only-nan.csv"),
                                    "--setup", str(DECAY / "setup_yaw.yaml")])
     assert bad.exit_code == 1 and "track-only-nan.csv" in bad.stderr
+
+
+@pytest.mark.filterwarnings("ignore::Warning")
+def test_coupling_subtracted_with_the_specs_panel_matrix(tmp_path):
+    import yaml as _yaml
+    from click.testing import CliRunner
+    from auvmodel.cli.main import cli
+    from conftest import FIXTURES
+    out = tmp_path / "s.yaml"
+    CliRunner().invoke(cli, ["added-mass", str(FIXTURES / "wamit" / "ciscrea_ma1.1"), "--rho",
+                             "1025", "--length", "0.5", "-o", str(out)])
+    res = CliRunner().invoke(cli, ["experiment", "decay", "--setup",
+                                   str(DECAY / "setup_surge.yaml"), "--ratio", "3",
+                                   "--coupling", "subtracted", "-o", str(out)])
+    assert res.exit_code == 0, res.stderr
+    exp = _yaml.safe_load(out.read_text())["added_mass"]["experiments"]["decay"]
+    sub = exp["coupling"]["subtracted"]
+    # eq. 12's A15 = 0.308 kg m and A55 = 0.791 kg m², brought to model scale (R⁴, R⁵, ρ)
+    assert sub["A15"] == pytest.approx(0.308 / 3 ** 4 * 998.2 / 1025)
+    assert sub["A55"] == pytest.approx(0.791 / 3 ** 5 * 998.2 / 1025)
+    none = CliRunner().invoke(cli, ["experiment", "decay", "--setup",
+                                    str(DECAY / "setup_surge.yaml"), "--coupling", "subtracted"])
+    assert none.exit_code == 1 and "--ratio" in none.stderr
