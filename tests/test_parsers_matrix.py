@@ -19,7 +19,8 @@ from auvmodel.parsers.matrix import (
     dof_labels, exponents, scale, si_units)
 
 ADDED_MASS_FORMATS = {n: f for n, f in registry.formats().items()
-                      if f.reader.__module__ in (mcc.__name__, wamit.__name__)}
+                      if f.reader.__module__ in (mcc.__name__, wamit.__name__,
+                                                "auvmodel.parsers.wamit_files")}
 
 
 def test_added_mass_formats_and_families():

@@ -14,7 +14,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 from numpy.testing import assert_allclose, assert_array_equal
 
-from auvmodel.parsers import registry, wamit
+from auvmodel.parsers import wamit_files, registry, wamit
 from auvmodel.parsers.errors import ConventionError, ParseError
 from auvmodel.parsers.matrix import (
     ADDED_MASS, HYDROSTATIC_RESTORING, NONDIMENSIONAL, SI, WAMIT_ORIGIN, WAMIT_TO_FOSSEN,
@@ -439,8 +439,8 @@ def test_formats_and_families():
 
 def test_sniffers_do_not_claim_each_other(tmp_path):
     one = head_lines(CIS / "ciscrea_ma1.1")
-    assert wamit._sniff_1(one) == 0.8 and wamit._sniff_hst(one) == 0.0
-    assert wamit._sniff_out(one) == 0.0 and wamit._sniff_gdf(one) == 0.0
+    assert wamit._sniff_1(one) == 0.8 and wamit_files._sniff_hst(one) == 0.0
+    assert wamit_files._sniff_out(one) == 0.0 and wamit_files._sniff_gdf(one) == 0.0
     hst = write(tmp_path, "h.txt", " WAMIT -- Force Output File -- x.hst\n1 1 0.0\n1 2 0.5\n")
     assert registry.detect(hst).name == "wamit-hst"
     renamed = write(tmp_path, "added_mass", LIMITS)
