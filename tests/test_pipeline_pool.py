@@ -1,6 +1,8 @@
 """Pool runs: frame-timed speeds, NNLS, timing uncertainty, the transient correction."""
 from __future__ import annotations
 
+import importlib.util
+
 import warnings
 
 import numpy as np
@@ -17,6 +19,7 @@ from auvmodel.pipeline.pool_transient import correct, speed_from_rest
 
 from conftest import FIXTURES
 
+HAVE_MPL = importlib.util.find_spec("matplotlib") is not None
 M, DL, DQ = 27.5, 5.379, 25.0          # CISCREA-like surge: M + M_A, Table 9 nominal
 THRUSTS = (1.0, 2.0, 3.0, 4.0, 6.0, 8.0)
 
@@ -107,11 +110,11 @@ def test_experiment_pool_command(tmp_path):
     log = write_log(tmp_path, both=True, runup=0.5, transient=True, fps=100)
     out = tmp_path / "spec.yaml"
     png = tmp_path / "pool.png"
+    plot = ["--plot", str(png)] if HAVE_MPL else []
     res = CliRunner().invoke(cli, ["experiment", "pool", str(log), "--transient",
-                                   "--inertia", f"surge={M}", "-o", str(out), "-q",
-                                   "--plot", str(png)])
+                                   "--inertia", f"surge={M}", "-o", str(out), "-q", *plot])
     assert res.exit_code == 0, res.stderr
-    assert png.read_bytes()[:4] == b"\x89PNG"
+    assert not HAVE_MPL or png.read_bytes()[:4] == b"\x89PNG"
     src = yaml.safe_load(out.read_text())["damping"]["surge"]["sources"]["pool"]
     assert src["owner"] == "experiment" and src["kind"] == "experiment"
     assert set(src["directions"]) == {"positive", "negative"}
