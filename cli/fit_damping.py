@@ -15,6 +15,8 @@ from .common import DOF_CHOICE, command_line, guarded, parse_units, write_output
 @click.option("--units", multiple=True, metavar="COL=UNIT|si",
               help="Unit of a column that has none (Fluent), or 'si'. Repeatable.")
 @click.option("--column", help="The force or moment column (name or part of it).")
+@click.option("--x-kind", type=click.Choice(["speed", "angular_rate", "iteration", "time"]),
+              help="What the first column holds, when its name and unit do not say.")
 @click.option("--model", type=click.Choice(["both", "linear", "quadratic", "auto"]),
               default="both", show_default=True,
               help="F = linear·v + quadratic·v|v| (both), one term, or the lower-RMSE model.")
@@ -49,7 +51,7 @@ from .common import DOF_CHOICE, command_line, guarded, parse_units, write_output
 @click.option("--plot", type=click.Path(dir_okay=False), help="Write a PNG plot (extra plot).")
 @click.option("-q", "--quiet", is_flag=True, help="No report on stderr.")
 @guarded
-def fit_damping(files, dof, source, format_, units, column, model, velocity, force_sign, axes,
+def fit_damping(files, dof, source, format_, units, column, x_kind, model, velocity, force_sign, axes,
                 moment_point, rho, kind, window, flat_tol, drift_tol, abs_tol, scale,
                 force_unconverged, spec_rho, reference_point, reference_name, vehicle, out,
                 plot, quiet):
@@ -66,6 +68,7 @@ def fit_damping(files, dof, source, format_, units, column, model, velocity, for
 
     opts = FitDampingOptions(
         dof=dof, source=source, format=format_, units=parse_units(units), column=column,
+        x_kind=x_kind,
         model=model, conventions={"velocity": velocity, "force": force_sign, "axes": axes,
                                   "moment_point": moment_point},
         rho=rho, kind=kind, force_unconverged=force_unconverged,

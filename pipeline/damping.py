@@ -35,6 +35,7 @@ class FitDampingOptions:
     format: str | None = None
     units: dict | str | None = None
     column: str | None = None
+    x_kind: str | None = None                         # what a table's first column holds
     model: str = "both"
     conventions: dict = field(default_factory=dict)   # velocity, force, axes, moment_point
     rho: float | None = None                          # density of the inputs' fluid
@@ -186,7 +187,8 @@ def read_sources(files: list[str], opts: FitDampingOptions) -> list[SourceResult
                               hint="or put `source:` into each sweep file")
     results: list[SourceResult] = []
     for path in files:
-        data = registry.read(path, opts.format, families=FAMILIES, units=opts.units)
+        extra = {"x_kind": opts.x_kind} if opts.x_kind else {}
+        data = registry.read(path, opts.format, families=FAMILIES, units=opts.units, **extra)
         if isinstance(data, PublishedFits):
             results += _published_results(data, opts)
             continue

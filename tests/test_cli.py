@@ -151,3 +151,18 @@ def test_formats_lists_every_dialect():
     for name in ("starccm-csv", "starccm-report", "cfx-mondata", "cfx-post", "fluent-report",
                  "fluent-legacy", "plain-table", "fluent-transcript", "sweep-file"):
         assert name in out
+
+
+def test_x_kind_option_names_an_unlabelled_first_column(tmp_path):
+    table = tmp_path / "runs.csv"
+    table.write_text("case (m/s),surge (N)\n0.1,0.273\n0.2,1.06\n0.3,2.39\n")
+    ok = CliRunner().invoke(cli, ["fit-damping", str(table), "-q"])
+    assert ok.exit_code == 0                       # the unit says it is a speed
+    bare = tmp_path / "bare.csv"
+    bare.write_text("case,surge (N)\n0.1,0.273\n0.2,1.06\n0.3,2.39\n")
+    res = CliRunner().invoke(cli, ["fit-damping", str(bare), "-q"])
+    assert res.exit_code == 1 and "--x-kind" in res.stderr
+    res = CliRunner().invoke(cli, ["fit-damping", str(bare), "--x-kind", "speed",
+                                   "--units", "case=m/s", "-q"])
+    assert res.exit_code == 0, res.stderr
+    assert yaml.safe_load(res.stdout)["damping"]["surge"]["nominal"]["quadratic"] > 20
