@@ -28,6 +28,8 @@ COMMANDS = {
                  "Simulate the nonlinear 6-DOF model (and its linear and compensated forms)."),
     "experiment": ("auvmodel.cli.experiment", "experiment",
                    "Experiment sources: pool runs timed by camera, free-decay tests."),
+    "cfd": ("auvmodel.cli.cfd", "cfd",
+            "CFD study tools: mesh independence, validation, forced oscillation, sweeps."),
     "history": ("auvmodel.cli.history", "history",
                 "Converged value of one run's monitor history."),
     "formats": ("auvmodel.cli.formats", "formats", "List the input formats auvmodel reads."),
