@@ -60,3 +60,101 @@ def validate(table, experiment, numerical, printed, tolerance, format_, out):
     _emit(result.as_block(), out)
     if result.as_block().get("result") == "fail":
         raise SystemExit(3)
+
+
+@cfd.command("sweep")
+@click.argument("table", type=click.Path(dir_okay=False))
+@click.option("--parameter", default="0", show_default=True,
+              help="The design-parameter column (name or 0-based index).")
+@click.option("--quantity", "quantities", multiple=True, help="Columns to analyse (default all).")
+@click.option("--order", default="cv", show_default=True,
+              help="Polynomial order, 'cv' to choose it by leave-one-out cross-validation, or "
+                   "'none' for no fit (a baseline/final change only).")
+@click.option("--goal", type=click.Choice(["minimum", "maximum"]), default="minimum",
+              show_default=True)
+@click.option("--tie-tolerance", type=float, default=0.0, show_default=True,
+              help="Raw points within this of the best are reported as a tie.")
+@click.option("--change", is_flag=True,
+              help="The change between a baseline and a final design [%] instead of a fit.")
+@click.option("--baseline", type=float, help="The baseline design's parameter value.")
+@click.option("--final", type=float, help="The final design's parameter value.")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False), help="YAML output.")
+@guarded
+def sweep(table, parameter, quantities, order, goal, tie_tolerance, change, baseline, final,
+          out):
+    """A quantity against a design parameter: polynomial fit, optimum and bracket, raw best."""
+    from auvmodel.pipeline.design_sweep import design_sweep
+    param = int(parameter) if parameter.isdigit() else parameter
+    if order not in ("cv", "none") and not order.isdigit():
+        raise click.BadParameter("an integer, 'cv' or 'none'", param_hint="--order")
+    chosen = {"cv": "cv", "none": None}.get(order, None if order == "none" else order)
+    result = design_sweep(table, parameter=param, quantities=list(quantities) or None,
+                          order=int(chosen) if isinstance(chosen, str) and chosen.isdigit()
+                          else chosen, goal=goal,
+                          tie_tolerance=tie_tolerance, change=change, baseline=baseline,
+                          final=final)
+    _emit(result.as_block(), out)
+
+
+@cfd.command("pmm")
+@click.argument("histories", nargs=-1, required=True, type=click.Path(dir_okay=False))
+@click.option("--motion", required=True,
+              type=click.Choice(["surge", "sway", "heave", "roll", "pitch", "yaw"]),
+              help="The forced DOF.")
+@click.option("--amplitude", type=float, multiple=True,
+              help="Motion amplitude [m | rad], one for all runs or one per run (else detected).")
+@click.option("--frequency", type=float, multiple=True,
+              help="Motion frequency, one for all runs or one per run (else detected).")
+@click.option("--frequency-unit", type=click.Choice(["Hz", "rad/s"]),
+              help="Unit of --frequency (required with it: seed 001 uses Hz).")
+@click.option("--trim", type=float, help="Start-up transient to drop [s] (default 1 period).")
+@click.option("--body-mass", type=float, default=0.0, show_default=True,
+              help="Subtract the body's own mass (or inertia) when the force includes it.")
+@click.option("--restoring", type=float, default=0.0, show_default=True,
+              help="Hydrostatic restoring stiffness C to remove (pitch, roll) [N m/rad].")
+@click.option("--rho", type=float, help="Fluid density [kg/m^3] for prime coefficients.")
+@click.option("--length", type=float, help="Reference length L [m] for prime coefficients.")
+@click.option("--speed", type=float, help="Forward speed U [m/s] (prime undefined at 0).")
+@click.option("--nondim", type=click.Choice(["prime", "bis", "none"]), default="prime",
+              show_default=True)
+@click.option("--into", "into", type=click.Path(dir_okay=False),
+              help="Also write the diagonal terms into this spec as damping and added-mass "
+                   "sources (owner `cfd pmm`), merged like any other source.")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False), help="YAML output.")
+@guarded
+def pmm(histories, motion, amplitude, frequency, frequency_unit, trim, body_mass, restoring,
+        rho, length, speed, nondim, into, out):
+    """Added mass and damping from forced harmonic motion: F = F0 + Fs sin wt + Fc cos wt."""
+    from auvmodel.pipeline.pmm import pmm_analysis
+
+    def one_or_many(values):
+        return None if not values else (values[0] if len(values) == 1 else list(values))
+    result = pmm_analysis(list(histories), motion=motion, amplitude=one_or_many(amplitude),
+                          frequency=one_or_many(frequency), frequency_unit=frequency_unit,
+                          trim=trim, body_mass=body_mass, restoring_stiffness=restoring,
+                          rho=rho, length=length, speed=speed, nondim=nondim)
+    if into:
+        from auvmodel.pipeline import spec as specs
+        from auvmodel.pipeline.cfd_pmm_spec import put_pmm_sources
+        from .common import command_line
+        spec, written = put_pmm_sources(specs.read_spec_for_update(into), result.as_block(),
+                                        command_line(), rho)
+        write_output(specs.dump(spec), into)
+    _emit(result.as_block(), out)
+
+
+@cfd.command("steady")
+@click.argument("table", type=click.Path(dir_okay=False))
+@click.option("--force", required=True, help="The force or moment column.")
+@click.option("--term", "terms", multiple=True, required=True,
+              help="A term of the fit, e.g. 'w|w|', 'uv', 'w', '1'. Repeatable.")
+@click.option("--rho", type=float, help="Fluid density [kg/m^3] for prime coefficients.")
+@click.option("--length", type=float, help="Reference length L [m].")
+@click.option("--speed", type=float, help="Reference speed U [m/s].")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False), help="YAML output.")
+@guarded
+def steady(table, force, terms, rho, length, speed, out):
+    """Hydrodynamic derivatives from steady straight-line and drift runs (least squares)."""
+    from auvmodel.pipeline.pmm import steady_coefficients
+    _emit(steady_coefficients(table, force=force, terms=list(terms), rho=rho, length=length,
+                              speed=speed).as_block(), out)

@@ -182,22 +182,44 @@ def source_from_file(path: str, opts: AddedMassOptions) -> AddedMassSource:
     return AddedMassSource(name, a, block, tuple(notes))
 
 
+def _stacked(sources: dict[str, dict]) -> np.ndarray:
+    """The sources' matrices, NaN where a source informs no value: a source with
+    ``entries`` (1-based pairs, e.g. one PMM run's heave-heave term) informs only those."""
+    mats = []
+    for s in sources.values():
+        m = np.array(s["matrix"], float)
+        if s.get("entries") is not None:
+            mask = np.zeros((6, 6), bool)
+            for i, j in s["entries"]:
+                mask[i - 1, j - 1] = True
+            m = np.where(mask, m, np.nan)
+        mats.append(m)
+    return np.array(mats)
+
+
 def merged_block(sources: dict[str, dict], threshold: float) -> dict:
-    """The spec's merged matrix (mean of the sources), the per-entry interval, the checks."""
-    mats = np.array([s["matrix"] for s in sources.values()], float)
-    mean = mats.mean(axis=0)
+    """The spec's merged matrix (mean of the sources per entry), the per-entry interval,
+    the checks.  An entry no source informs is zero."""
+    mats = _stacked(sources)
+    informed = ~np.all(np.isnan(mats), axis=0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)      # all-NaN entries → 0 below
+        mean = np.where(informed, np.nanmean(mats, axis=0), 0.0)
+        low = np.where(informed, np.nanmin(mats, axis=0), 0.0)
+        high = np.where(informed, np.nanmax(mats, axis=0), 0.0)
     out = {"matrix": mean.tolist(), "diagonal": np.diag(mean).tolist(),
            "units": {"translational": "kg", "mixed": "kg m", "rotational": "kg m^2"},
            "convention": "positive M_A = -[X_udot ...], Fossen body axes at "
                          "frame.reference_point",
-           "margin": {"interval_low": mats.min(axis=0).tolist(),
-                      "interval_high": mats.max(axis=0).tolist(), "n_sources": len(mats),
+           "margin": {"interval_low": low.tolist(),
+                      "interval_high": high.tolist(), "n_sources": len(mats),
                       "method": "matrix = mean of the sources; interval = their span per "
                                 "entry"},
            "checks": checks_block(mean, threshold)}
-    if len(mats) >= 2:
-        names = list(sources)
-        out["comparison"] = mc.compare(mats[0], mats[1], (names[0], names[1]))
+    full = [n for n, s in sources.items() if s.get("entries") is None]
+    if len(full) >= 2:
+        out["comparison"] = mc.compare(np.array(sources[full[0]]["matrix"]),
+                                       np.array(sources[full[1]]["matrix"]), (full[0], full[1]))
     return out
 
 

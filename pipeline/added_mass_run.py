@@ -40,6 +40,9 @@ def run_added_mass(files: list[str], mesh: str | None, spec: dict | None, comman
 def report(block: dict) -> str:
     lines = []
     for name, src in block["sources"].items():
+        if "checks" not in src:          # a partial source (one PMM term): nothing to check
+            lines.append(f"{name} ({src.get('kind')}): entries {src.get('entries')}")
+            continue
         c = src["checks"]
         sym = c["symmetry"]
         lines.append(f"{name} ({src['format']}): diagonal "

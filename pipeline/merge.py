@@ -35,6 +35,7 @@ class SourceSummary:
     speed_range: tuple[float, float] | None = None
     ci95: tuple[tuple[float, float] | None, tuple[float, float] | None] = (None, None)
     weight: float = 1.0
+    terms: tuple[str, ...] = TERMS          # the coefficients this source informs
 
 
 @dataclass(frozen=True)
@@ -70,7 +71,8 @@ def scale_to_rho(sources: list[SourceSummary], rho: float | None) -> tuple[list[
         scale = lambda ci: None if ci is None else (ci[0] * k, ci[1] * k)  # noqa: E731
         out.append(SourceSummary(s.name, s.linear * k, s.quadratic * k,
                                  (s.half_difference[0] * k, s.half_difference[1] * k), rho,
-                                 s.speed_range, (scale(s.ci95[0]), scale(s.ci95[1])), s.weight))
+                                 s.speed_range, (scale(s.ci95[0]), scale(s.ci95[1])), s.weight,
+                                 s.terms))
     return out, notes, rho
 
 
@@ -79,24 +81,36 @@ def merge_sources(sources: list[SourceSummary], rho: float | None = None) -> Mer
     if not sources:
         raise ValueError("nothing to merge")
     scaled, notes, _ = scale_to_rho(sources, rho)
-    w = np.array([s.weight for s in scaled], float)
-    if np.any(w < 0) or w.sum() <= 0:
+    if any(s.weight < 0 for s in scaled) or sum(s.weight for s in scaled) <= 0:
         raise ConventionError("merge weights must be non-negative and not all zero")
-    w = w / w.sum()
     nominal, intervals, percent, ci95 = [], [], [], []
     for k, term in enumerate(TERMS):
-        vals = np.array([getattr(s, term) for s in scaled])
-        half = np.array([s.half_difference[k] for s in scaled])
+        # a source informs only the coefficients it names (a PMM run: the linear term at
+        # one frequency); the others do not pull this coefficient towards zero
+        part = [s for s in scaled if term in s.terms]
+        if not part:
+            nominal.append(0.0), intervals.append((0.0, 0.0)), percent.append(None)
+            ci95.append(None)
+            continue
+        w = np.array([s.weight for s in part], float)
+        w = w / w.sum() if w.sum() > 0 else np.full(len(part), 1.0 / len(part))
+        vals = np.array([getattr(s, term) for s in part])
+        half = np.array([s.half_difference[k] for s in part])
         nom = float(np.dot(w, vals))
         nominal.append(nom)
         intervals.append((float(np.min(vals - half)), float(np.max(vals + half))))
         dev = float(np.max(np.abs(vals - nom) + half))
         percent.append(100.0 * dev / nom if nom > 0 else (0.0 if dev == 0 else None))
         # a source without an interval (a published fit) counts with its value alone
-        cis = [s.ci95[k] or (getattr(s, term),) * 2 for s in scaled]
-        has_ci = any(s.ci95[k] is not None for s in scaled)
+        cis = [s.ci95[k] or (getattr(s, term),) * 2 for s in part]
+        has_ci = any(s.ci95[k] is not None for s in part)
         ci95.append((float(min(c[0] for c in cis)), float(max(c[1] for c in cis))) if has_ci
                     else None)
+    # for the force spread, a coefficient a source does not inform takes the nominal's value
+    scaled = [s if s.terms == TERMS else SourceSummary(
+        s.name, s.linear if "linear" in s.terms else nominal[0],
+        s.quadratic if "quadratic" in s.terms else nominal[1], s.half_difference, s.rho,
+        s.speed_range, s.ci95, s.weight, TERMS) for s in scaled]
     ranges = [s.speed_range for s in scaled if s.speed_range is not None]
     speed_range = (min(r[0] for r in ranges), max(r[1] for r in ranges)) if ranges else None
     spread, band = _force_spread(scaled, nominal, speed_range)

@@ -240,7 +240,8 @@ def summary_of(name: str, src: dict, weight: float) -> SourceSummary:
     return SourceSummary(name, float(sym["linear"]), float(sym["quadratic"]),
                          (float(half[0]), float(half[1])), src.get("rho"),
                          tuple(rng) if rng else None,
-                         (_pair(ci.get("linear")), _pair(ci.get("quadratic"))), weight)
+                         (_pair(ci.get("linear")), _pair(ci.get("quadratic"))), weight,
+                         tuple(sym.get("informs") or ("linear", "quadratic")))
 
 
 def _pair(v):

@@ -41,3 +41,67 @@ def test_validate_command_shows_the_papers_errors_and_gates(tmp_path):
     ok = CliRunner().invoke(cli, ["cfd", "validate", str(SEED001 / "validation_table6.csv"),
                                   "--tolerance", "7"])
     assert ok.exit_code == 0
+
+
+SWEEPS = FIXTURES / "seed001_sweeps"
+
+
+def test_sweep_command_goldens():
+    t11 = CliRunner().invoke(cli, ["cfd", "sweep", str(SWEEPS / "table11_parameter1.csv"),
+                                   "--order", "3", "--quantity", "drag_x"])
+    assert t11.exit_code == 0, t11.stderr
+    q = yaml.safe_load(t11.stdout)["quantities"]["drag_x"]
+    assert round(q["optimum"]["parameter"], 1) == 27.5 and not q["optimum"]["at_boundary"]
+    t13 = CliRunner().invoke(cli, ["cfd", "sweep", str(SWEEPS / "table13_convex_parameter2.csv"),
+                                   "--order", "3"])
+    assert t13.exit_code == 0, t13.stderr
+    raw = next(iter(yaml.safe_load(t13.stdout)["quantities"].values()))["raw_best"]
+    assert raw["parameter"] == 290
+    t15 = CliRunner().invoke(cli, ["cfd", "sweep", str(SWEEPS / "table15_pre_post.csv"),
+                                   "--change", "--order", "none"])
+    assert t15.exit_code == 0, t15.stderr
+    qs = yaml.safe_load(t15.stdout)["quantities"]
+    assert round(qs["drag_x"]["change"]["reduction_percent"], 3) == 18.338
+    assert round(qs["drag_z"]["change"]["reduction_percent"], 3) == 32.083
+    bad = CliRunner().invoke(cli, ["cfd", "sweep", str(SWEEPS / "table11_parameter1.csv"),
+                                   "--order", "x"])
+    assert bad.exit_code == 2
+
+
+def test_pmm_command_on_a_synthetic_heave_run(tmp_path):
+    import numpy as np
+    a, f_hz, ma, d = 0.02, 0.5, 12.0, 30.0
+    w = 2 * np.pi * f_hz
+    t = np.arange(0, 12.0, 0.01)
+    z = a * np.sin(w * t)
+    # F on the body = −(M_A z̈ + D ż) = M_A a w² sin − D a w cos
+    fz = ma * a * w * w * np.sin(w * t) - d * a * w * np.cos(w * t)
+    rows = ["t (s),z (m),Fz (N)"] + [f"{x:.6f},{y:.9e},{g:.9e}" for x, y, g in zip(t, z, fz)]
+    path = tmp_path / "heave.csv"
+    path.write_text("\n".join(rows) + "\n")
+    res = CliRunner().invoke(cli, ["cfd", "pmm", str(path), "--motion", "heave",
+                                   "--amplitude", str(a), "--frequency", str(f_hz),
+                                   "--frequency-unit", "Hz", "--nondim", "none"])
+    assert res.exit_code == 0, res.stderr
+    block = yaml.safe_load(res.stdout)
+    src_ma = block["added_mass"]["sources"][0]
+    src_d = block["damping"]["sources"][0]
+    assert src_ma["value"] == pytest.approx(ma, rel=1e-3)
+    assert src_d["linear"] == pytest.approx(d, rel=1e-3)
+    spec = tmp_path / "s.yaml"
+    CliRunner().invoke(cli, ["fit-damping", str(FIXTURES / "ciscrea" / "starccm" / "heave.yaml"),
+                             "-o", str(spec), "-q"])
+    into = CliRunner().invoke(cli, ["cfd", "pmm", str(path), "--motion", "heave",
+                                    "--nondim", "none", "--into", str(spec)])
+    assert into.exit_code == 0, into.stderr
+    s = yaml.safe_load(spec.read_text())
+    heave = s["damping"]["heave"]
+    assert heave["sources"]["pmm-0.5Hz"]["owner"] == "cfd pmm"
+    # the PMM run informs the linear term only: the quadratic nominal stays the CFD one
+    assert heave["nominal"]["quadratic"] == pytest.approx(82.4423, rel=1e-4)
+    assert heave["nominal"]["linear"] == pytest.approx(d / 2, rel=1e-3)   # mean with 0 (dropped)
+    assert s["added_mass"]["diagonal"][2] == pytest.approx(ma, rel=1e-3)
+    assert s["added_mass"]["diagonal"][0] == 0.0
+    short = CliRunner().invoke(cli, ["cfd", "pmm", str(path), "--motion", "heave",
+                                     "--frequency", "0.05", "--frequency-unit", "Hz"])
+    assert short.exit_code == 1
