@@ -7,7 +7,7 @@ from .common import command_line, guarded, write_output
 
 
 @click.command("added-mass")
-@click.argument("sources", nargs=-1, type=click.Path(dir_okay=False))
+@click.argument("sources", nargs=-1)
 @click.option("--rho", type=float, help="Water density [kg/m^3] (no silent default).")
 @click.option("--length", type=float, help="WAMIT length scale ULEN [m] (else from the .out).")
 @click.option("--out", "out_file", type=click.Path(exists=True, dir_okay=False),
@@ -33,6 +33,8 @@ from .common import command_line, guarded, write_output
 @click.option("--pair-threshold", type=float, default=1.0, show_default=True,
               help="Flag pairs with |a_ij - a_ji| / sqrt(a_ii a_jj) above this [%].")
 @click.option("--source", help="Name of the source (one input only).")
+@click.option("--primitives", type=click.Path(dir_okay=False),
+              help="A first guess from spheres, spheroids and cylinders (SHAPES.yaml).")
 @click.option("--mesh", type=click.Path(exists=True, dir_okay=False),
               help="Solve a hull mesh with the embedded BEM solver (extra bem).")
 @click.option("--mesh-units", help="Length unit of a mesh file without one (STL: required).")
@@ -40,6 +42,12 @@ from .common import command_line, guarded, write_output
               default="x-forward", show_default=True, help="Axes of the mesh (z up unless fossen).")
 @click.option("--symmetry", type=click.Choice(["detect", "none"]), default="detect",
               show_default=True, help="Use mirror or rotation symmetry found in the mesh.")
+@click.option("--depth", type=float,
+              help="Solve --mesh with the free surface: body origin this far below it [m].")
+@click.option("--omega", "omegas", type=float, multiple=True,
+              help="With --depth: also A(omega) and B(omega) at these frequencies [rad/s].")
+@click.option("--depth-study", "depth_study", type=float, multiple=True,
+              help="With --mesh: the diagonal against these depths [m] (free surface).")
 @click.option("--write-wamit", type=click.Path(dir_okay=False),
               help="Also write the solved matrix as a WAMIT .1 file.")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
@@ -47,7 +55,8 @@ from .common import command_line, guarded, write_output
 @guarded
 def added_mass(sources, rho, length, out_file, gdf, format_, units, negative, axes, limit, period,
                frequency_column, bodies, body, origin_at, symmetrize, pair_threshold, source,
-               mesh, mesh_units, mesh_axes, symmetry, write_wamit, out):
+               primitives, mesh, mesh_units, mesh_axes, symmetry, depth, omegas, depth_study,
+               write_wamit, out):
     """Added mass from WAMIT .1 files, MCC matrices or a hull mesh, checked and merged.
 
     Every matrix is converted to positive added mass in Fossen body axes at the spec's
@@ -55,6 +64,25 @@ def added_mass(sources, rho, length, out_file, gdf, format_, units, negative, ax
     """
     from auvmodel.pipeline import spec as specs
     from auvmodel.pipeline.added_mass_run import run_added_mass
+
+    if (depth is not None or depth_study) and not mesh:
+        raise click.UsageError("--depth and --depth-study need --mesh")
+    if depth_study:
+        # `--depth-study D1 D2 ...`: click gives the first depth to the option and the rest
+        # to SOURCES, which a depth study has none of
+        try:
+            depth_study = tuple(depth_study) + tuple(float(x) for x in sources)
+        except ValueError:
+            raise click.UsageError("--depth-study takes depths [m] and no added-mass files")
+        from auvmodel.pipeline.added_mass_surface import depth_study_report
+        write_output(specs.dump_plain(depth_study_report(mesh, rho, list(depth_study),
+                                                         mesh_units)), out)
+        return
+    if depth is not None:
+        from auvmodel.pipeline.added_mass_surface import near_surface_report
+        write_output(specs.dump_plain(near_surface_report(mesh, rho, depth, list(omegas),
+                                                          mesh_units)), out)
+        return
 
     spec = specs.read_spec_for_update(out) if out else None
     spec, report = run_added_mass(
@@ -64,6 +92,7 @@ def added_mass(sources, rho, length, out_file, gdf, format_, units, negative, ax
         column1="frequency" if frequency_column else "period", bodies=bodies, body=body,
         origin_at=origin_at, symmetrize=symmetrize, pair_threshold=pair_threshold / 100,
         source=source, mesh_units=mesh_units, mesh_axes=mesh_axes, symmetry=symmetry,
-        write_wamit=write_wamit, progress=lambda msg: click.echo(msg, err=True))
+        write_wamit=write_wamit, progress=lambda msg: click.echo(msg, err=True),
+        primitives=primitives)
     write_output(specs.dump(spec), out)
     click.echo(report, err=True, nl=False)

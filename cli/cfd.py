@@ -158,3 +158,24 @@ def steady(table, force, terms, rho, length, speed, out):
     from auvmodel.pipeline.pmm import steady_coefficients
     _emit(steady_coefficients(table, force=force, terms=list(terms), rho=rho, length=length,
                               speed=speed).as_block(), out)
+
+
+@cfd.command("setup")
+@click.option("--length", type=float, required=True, help="Characteristic length L [m].")
+@click.option("--speed", "speeds", type=float, multiple=True, required=True,
+              help="Speed U [m/s]. Repeatable.")
+@click.option("--fluid", type=click.Choice(["seawater", "freshwater"]), default="seawater",
+              show_default=True)
+@click.option("--temperature", type=float, default=15.0, show_default=True,
+              help="Water temperature [°C] (ITTC tables, 0-30 °C).")
+@click.option("--y-plus", type=float, default=1.0, show_default=True,
+              help="Target y+ of the first cell.")
+@click.option("--correlation", type=click.Choice(["schlichting", "ittc57"]),
+              default="schlichting", show_default=True, help="Flat-plate skin friction.")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False), help="YAML output.")
+@guarded
+def setup(length, speeds, fluid, temperature, y_plus, correlation, out):
+    """Reynolds number, regime, fluid domain and first-cell height before a CFD run."""
+    from auvmodel.pipeline.cfd_setup import cfd_setup
+    _emit(cfd_setup(length, list(speeds), fluid=fluid, temperature=temperature, y_plus=y_plus,
+                    correlation=correlation).as_block(), out)

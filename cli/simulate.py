@@ -7,27 +7,66 @@ from .common import DOFS, guarded, parse_added_mass, parse_pairs, write_output
 
 
 @click.command("simulate")
-@click.argument("spec_path", metavar="SPEC", type=click.Path(exists=True, dir_okay=False))
+@click.argument("spec_paths", metavar="SPEC...", nargs=-1, required=True,
+                type=click.Path(exists=True, dir_okay=False))
 @click.option("--thrust", multiple=True, metavar="DOF=TAU",
               help="Constant thrust [N | N m] on a DOF. Repeatable.")
 @click.option("--schedule", type=click.Path(exists=True, dir_okay=False),
               help="CSV: t, X, Y, Z, K, M, N rows (thrust held from each t).")
-@click.option("--duration", type=float, required=True, help="Simulated time [s].")
+@click.option("--duration", type=float, help="Simulated time [s] (not with --mission).")
 @click.option("--dt", type=float, default=0.05, show_default=True, help="Output step [s].")
 @click.option("--compare", is_flag=True,
               help="Also the linearised model and the compensated vehicle, side by side.")
+@click.option("--mission", type=click.Path(dir_okay=False),
+              help="Waypoints CSV (x (m), y (m), NED): fly every SPEC through them with the "
+                   "same LOS guidance and heading control.")
+@click.option("--current", nargs=2, type=float, default=(0.0, 0.0), metavar="VX VY",
+              help="Constant current in NED [m/s] (with --mission).")
+@click.option("--surge-thrust", type=float, default=5.0, show_default=True,
+              help="Constant surge thrust of the mission [N].")
+@click.option("--lookahead", type=float, default=2.0, show_default=True,
+              help="LOS lookahead distance [m].")
+@click.option("--yaw-limit", type=float, default=1.0, show_default=True,
+              help="Yaw moment saturation [N m].")
 @click.option("--added-mass", multiple=True, metavar="DOF=VALUE",
               help="Diagonal added mass when the spec has none.")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False), help="CSV output.")
-@click.option("--plot", type=click.Path(dir_okay=False), help="PNG of the velocities.")
+@click.option("--report", type=click.Path(dir_okay=False),
+              help="With --mission: the metrics as YAML (else on stderr).")
+@click.option("--plot", type=click.Path(dir_okay=False), help="PNG of the responses or paths.")
 @guarded
-def simulate(spec_path, thrust, schedule, duration, dt, compare, added_mass, out, plot):
-    """Integrate the nonlinear 6-DOF model from rest under constant or scheduled thrust."""
+def simulate(spec_paths, thrust, schedule, duration, dt, compare, mission, current,
+             surge_thrust, lookahead, yaw_limit, added_mass, out, report, plot):
+    """Integrate the nonlinear model: step responses from rest, or a waypoint mission.
+
+    Without --mission: one SPEC under constant (--thrust) or scheduled thrust.  With
+    --mission: every SPEC through the same waypoints; cross-track error, time, energy.
+    """
     from auvmodel.pipeline import spec as specs
     from auvmodel.pipeline.plant import vehicle_from_spec
-    from auvmodel.pipeline.simulation_run import run_simulation
 
-    v = vehicle_from_spec(specs.load(spec_path), parse_added_mass(added_mass))
+    extra = parse_added_mass(added_mass)
+    if mission:
+        from auvmodel.pipeline.mission import MissionOptions, plot_mission, run_mission
+        vehicles = {p: vehicle_from_spec(specs.load(p), extra) for p in spec_paths}
+        result = run_mission(vehicles, mission, current=tuple(current),
+                             options=MissionOptions(lookahead=lookahead,
+                                                    surge_thrust=surge_thrust,
+                                                    yaw_limit=yaw_limit, dt=dt))
+        if plot:
+            plot_mission(result, plot)
+        write_output(result.csv_text(), out)
+        text = specs.dump_plain(result.as_block())
+        if report:
+            write_output(text, report)
+        else:
+            click.echo(text, err=True, nl=False)
+        return
+    if len(spec_paths) != 1:
+        raise click.UsageError("give one SPEC (several only with --mission)")
+    if duration is None:
+        raise click.UsageError("--duration is required without --mission")
+    from auvmodel.pipeline.simulation_run import run_simulation
+    v = vehicle_from_spec(specs.load(spec_paths[0]), extra)
     thrusts = parse_pairs(thrust, "--thrust", "DOF=TAU", DOFS)
-    text = run_simulation(v, thrusts, schedule, duration, dt, compare, plot)
-    write_output(text, out)
+    write_output(run_simulation(v, thrusts, schedule, duration, dt, compare, plot), out)

@@ -9,13 +9,33 @@ from auvmodel.parsers.records import DOFS
 from .added_mass import AddedMassOptions, source_from_file, update_spec
 
 
+def primitives_source(path: str, name: str | None, threshold: float):
+    """A first-guess source from primitive shapes (parts placed about the reference point)."""
+    from .added_mass import AddedMassSource, checks_block
+    from .damping import display_path
+    from .primitives import primitives_added_mass
+    from .sweep import InputFile
+    est = primitives_added_mass(path)
+    block = dict(est.as_block())
+    block.update({"format": "primitives", "matrix": est.matrix.tolist(),
+                  "conventions": {"axes": "fossen", "transfer": {
+                      "r": [0.0, 0.0, 0.0], "assumed": False,
+                      "rule": "each part moved to the reference point with H(r)^T A H(r)"}},
+                  "checks": checks_block(est.matrix, threshold),
+                  "inputs": [{"path": display_path(path), "sha256": InputFile.of(path, "").sha256,
+                              "read_as": "primitives"}]})
+    return AddedMassSource(name or "primitives", est.matrix, block, tuple(est.statements))
+
+
 def run_added_mass(files: list[str], mesh: str | None, spec: dict | None, command: str,
                    mesh_units=None, mesh_axes="x-forward", symmetry="detect",
-                   write_wamit=None, progress=None, **options) -> tuple[dict, str]:
+                   write_wamit=None, progress=None, primitives=None,
+                   **options) -> tuple[dict, str]:
     opts = AddedMassOptions(**options)
-    if not files and not mesh:
-        raise AuvModelError("no added-mass source", hint="give WAMIT/MCC files or --mesh")
-    if opts.source and len(files) + bool(mesh) > 1:
+    if not files and not mesh and not primitives:
+        raise AuvModelError("no added-mass source",
+                            hint="give WAMIT/MCC files, --mesh or --primitives")
+    if opts.source and len(files) + bool(mesh) + bool(primitives) > 1:
         raise AuvModelError("--source names one source; give one input with it")
     if spec is not None and opts.rho is not None and spec["fluid"].get("rho") not in (
             None, opts.rho):
@@ -29,6 +49,8 @@ def run_added_mass(files: list[str], mesh: str | None, spec: dict | None, comman
         from .added_mass_mesh import source_from_mesh
         sources.append(source_from_mesh(mesh, opts, mesh_units, mesh_axes, symmetry,
                                         write_wamit, progress))
+    if primitives:
+        sources.append(primitives_source(primitives, opts.source, opts.pair_threshold))
     names = [s.name for s in sources]
     if len(set(names)) != len(names):
         raise AuvModelError(f"two inputs give the source name {names}",

@@ -43,7 +43,8 @@ def symmetry(m, threshold: float = 0.01) -> SymmetryCheck:
     with np.errstate(divide="ignore", invalid="ignore"):
         rel = np.where(d > 0, np.abs(m - m.T) / d, np.where(m == m.T, 0.0, np.inf))
     upper = np.triu(rel, 1)
-    i, j = np.unravel_index(int(np.argmax(upper)), upper.shape)
+    search = np.where(np.triu(np.ones_like(rel, bool), 1), upper, -1.0)   # pairs i < j only
+    i, j = np.unravel_index(int(np.argmax(search)), upper.shape)
     worst = float(upper[i, j])
     return SymmetryCheck((int(i) + 1, int(j) + 1), worst, threshold, worst > threshold, upper)
 

@@ -105,3 +105,13 @@ def test_pmm_command_on_a_synthetic_heave_run(tmp_path):
     short = CliRunner().invoke(cli, ["cfd", "pmm", str(path), "--motion", "heave",
                                      "--frequency", "0.05", "--frequency-unit", "Hz"])
     assert short.exit_code == 1
+
+
+def test_setup_command_ciscrea_reynolds_and_warning():
+    res = CliRunner().invoke(cli, ["cfd", "setup", "--length", "0.525", "--speed", "1"])
+    assert res.exit_code == 0, res.stderr
+    block = yaml.safe_load(res.stdout)
+    assert round(block["speeds"][0]["reynolds"] / 1e5, 2) == 4.42
+    assert "transition" in res.stderr
+    bad = CliRunner().invoke(cli, ["cfd", "setup", "--length", "0", "--speed", "1"])
+    assert bad.exit_code == 1

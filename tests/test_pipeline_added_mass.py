@@ -123,3 +123,17 @@ def test_command_merges_sources_and_keeps_others(tmp_path):
     assert "positive definite: NO" in r2.stderr
     bad = CliRunner().invoke(cli, ["added-mass", str(WAMIT), "--length", "0.5"])
     assert bad.exit_code == 1 and "rho" in bad.stderr
+
+
+def test_primitives_source_merges_and_compares(tmp_path):
+    out = tmp_path / "s.yaml"
+    CliRunner().invoke(cli, ["added-mass", str(WAMIT), "--rho", "1025", "--length", "0.5",
+                             "-o", str(out)])
+    res = CliRunner().invoke(cli, ["added-mass", "--primitives",
+                                   str(FIXTURES / "primitives" / "SHAPES.yaml"), "-o", str(out)])
+    assert res.exit_code == 0, res.stderr
+    block = yaml.safe_load(out.read_text())["added_mass"]
+    assert set(block["sources"]) == {"ciscrea_ma1", "primitives"}
+    assert block["comparison"]["other"] == "primitives"
+    assert block["sources"]["primitives"]["checks"]["symmetry"]["worst_pair"][0] < \
+        block["sources"]["primitives"]["checks"]["symmetry"]["worst_pair"][1]
