@@ -28,20 +28,11 @@ $(BEMSTAMP): pyproject.toml
 	$(BEMPY) -m pip install --quiet -e ".[test,plot,control,bem]"
 	@touch $(BEMSTAMP)
 
-# The main job on the bundled example: the CISCREA damping model of seed 000, from the
-# STAR-CCM+ sweeps (monitor histories and an XY plot) and the published CFX and pool fits.
+# The main job on the bundled example: CISCREA (seed 000) built end to end from its manifest
+# (STAR-CCM+ sweeps, published CFX and pool fits, WAMIT added mass, rigid body, compensator).
 demo: $(STAMP)
-	@mkdir -p $(OUT)
-	rm -f $(OUT)/ciscrea.yaml
-	$(VENV)/bin/auvmodel fit-damping $(CIS)/starccm/surge.yaml $(CIS)/starccm/sway.yaml \
-	    $(CIS)/starccm/heave.yaml $(CIS)/starccm/yaw.yaml \
-	    $(CIS)/published/cfx_table8.yaml $(CIS)/published/experiment_table9.yaml \
-	    --vehicle CISCREA -o $(OUT)/ciscrea.yaml --plot $(OUT)/ciscrea.png
-	$(VENV)/bin/auvmodel rigid-body --mass 15.5 --cg 0 0 0.02 --inertia 0.28 0.34 0.3578 \
-	    --g 9.81 -o $(OUT)/ciscrea.yaml
-	$(VENV)/bin/auvmodel compensate $(OUT)/ciscrea.yaml --dof yaw --target-linear 1.2 \
-	    --range -4 4 --model starccm --no-intervals --limit 6 --warn-limits -o $(OUT)/ciscrea.yaml
-	@echo "spec: $(OUT)/ciscrea.yaml  plot: $(OUT)/ciscrea.png"
+	$(VENV)/bin/auvmodel build $(CIS)/manifest.yaml --outdir $(OUT)
+	@echo "spec: $(OUT)/CISCREA.yaml  report: $(OUT)/CISCREA_report.md"
 
 test: $(STAMP) $(BEMSTAMP)
 	$(PY) -m pytest

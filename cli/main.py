@@ -30,6 +30,8 @@ COMMANDS = {
                    "Experiment sources: pool runs timed by camera, free-decay tests."),
     "cfd": ("auvmodel.cli.cfd", "cfd",
             "CFD study tools: mesh independence, validation, forced oscillation, sweeps."),
+    "build": ("auvmodel.cli.build", "build",
+              "Build a vehicle's spec, plots, exports and report from its manifest."),
     "history": ("auvmodel.cli.history", "history",
                 "Converged value of one run's monitor history."),
     "formats": ("auvmodel.cli.formats", "formats", "List the input formats auvmodel reads."),

@@ -261,6 +261,9 @@ def remerge(spec: dict, dof: str, weights: dict[str, float] | None = None) -> Me
     sources = [summary_of(n, s, float(w.get(n, 1.0))) for n, s in entry["sources"].items()]
     merged = merge_sources(sources, spec["fluid"].get("rho"))
     entry["nominal"] = {"linear": merged.nominal[0], "quadratic": merged.nominal[1]}
+    override = entry.get("override")
+    if override:                 # a manifest's explicit nominal, kept through every re-merge
+        entry["nominal"] = {"linear": override["linear"], "quadratic": override["quadratic"]}
     margin = {}
     for k, term in enumerate(("linear", "quadratic")):
         margin[term] = {"interval": list(merged.intervals[k]), "percent": merged.percent[k],

@@ -1,0 +1,29 @@
+"""``auvmodel build``."""
+from __future__ import annotations
+
+import sys
+
+import click
+
+from .common import command_line, guarded
+
+
+@click.command("build")
+@click.argument("manifest", type=click.Path(dir_okay=False))
+@click.option("--outdir", default="build-out", show_default=True,
+              type=click.Path(file_okay=False), help="Where the spec, exports and report go.")
+@guarded
+def build(manifest, outdir):
+    """Every stage from a vehicle manifest: spec, plots, exports and a report.
+
+    Exit 3 when a quality gate of the manifest fails.
+    """
+    from auvmodel.pipeline.build import build as run
+    result = run(manifest, outdir, command_line())
+    for path in (result.spec_path, result.report_path, *result.files):
+        click.echo(f"wrote {path}", err=True)
+    for g in result.gates:
+        click.echo(f"gate {'pass' if g['passed'] else 'FAIL'}: {g['name']}: {g['detail']}",
+                   err=True)
+    if not result.gates_passed:
+        sys.exit(3)

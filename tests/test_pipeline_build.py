@@ -1,0 +1,78 @@
+"""`auvmodel build` on the bundled CISCREA manifest: the seed goldens end to end."""
+from __future__ import annotations
+
+import pytest
+import yaml
+from click.testing import CliRunner
+
+from auvmodel.cli.main import cli
+from auvmodel.parsers.errors import ParseError
+from auvmodel.pipeline.manifest import read_manifest
+
+from conftest import CISCREA
+
+MANIFEST = CISCREA / "manifest.yaml"
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    out = tmp_path_factory.mktemp("build")
+    res = CliRunner().invoke(cli, ["build", str(MANIFEST), "--outdir", str(out)])
+    assert res.exit_code == 0, res.stderr
+    return out, yaml.safe_load((out / "CISCREA.yaml").read_text()), res
+
+
+def test_damping_goldens(built):
+    _, spec, _ = built
+    d = spec["damping"]
+    star = d["surge"]["sources"]["starccm"]["directions"]["positive"]
+    assert star["quadratic"]["value"] == pytest.approx(25.7540, rel=1e-4)
+    assert star["rmse"] == pytest.approx(0.0229391, rel=1e-4)
+    heave = d["heave"]["sources"]["starccm"]["directions"]["positive"]
+    assert heave["linear"]["state"] == "dropped"
+    assert d["surge"]["nominal"] == pytest.approx({"linear": 5.37945, "quadratic": 25.0})
+    assert round(d["surge"]["margin"]["quadratic"]["percent"], 1) == 14.4
+    assert d["sway"]["nominal"] == {"linear": 4.88, "quadratic": 57.48}
+    assert "Table 9" in d["sway"]["override"]["reason"]
+    assert any("overridden by the manifest" in a for a in spec["provenance"]["assumptions"])
+
+
+def test_compensator_rigid_body_and_added_mass(built):
+    _, spec, _ = built
+    c = spec["compensator"]["yaw"]
+    assert c["delta"]["range"] == pytest.approx([0.0197, 0.4265])
+    assert round(c["margins"]["compensated"]["percent"], 1) == 23.7
+    assert c["limits"]["steady_thrust_at_range_end"] == pytest.approx(4.0776)
+    assert spec["rigid_body"]["mass_matrix"][0][0] == pytest.approx(15.643)
+    assert spec["rigid_body"]["inertia_about_reference"][0][2] == pytest.approx(0.0029)
+    assert spec["added_mass"]["diagonal"] == pytest.approx([11.985, 20.261, 67.141, 0.385,
+                                                            0.791, 0.138])
+    assert spec["added_mass"]["effective_inertia"]["yaw"] == pytest.approx(0.3578 + 0.138)
+
+
+def test_report_and_plot(built):
+    out, _, res = built
+    report = (out / "CISCREA_report.md").read_text()
+    assert "| surge | 5.3795 | 25 |" in report and "23.7 %" in report
+    assert "## Quality gates" in report and "FAIL" not in report
+    assert (out / "CISCREA_damping.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_gate_failure_exits_3_and_manifest_errors_name_the_line(tmp_path):
+    text = MANIFEST.read_text().replace("max_margin_percent: 200", "max_margin_percent: 10")
+    strict = CISCREA / "manifest-strict.tmp.yaml"
+    strict.write_text(text)
+    try:
+        res = CliRunner().invoke(cli, ["build", str(strict), "--outdir", str(tmp_path)])
+        assert res.exit_code == 3 and "gate FAIL: margin surge" in res.stderr
+    finally:
+        strict.unlink()
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("auvmodel_manifest: 1\nname: X\ndamping:\n  - {file: nope.csv}\n")
+    res = CliRunner().invoke(cli, ["build", str(bad), "--outdir", str(tmp_path / "o")])
+    assert res.exit_code == 1 and "bad.yaml:4:" in res.stderr
+    wrong = tmp_path / "w.yaml"
+    wrong.write_text("auvmodel_manifest: 1\nname: X\nexports: [sdf]\n")
+    with pytest.raises(ParseError) as err:
+        read_manifest(str(wrong))
+    assert err.value.line == 3
