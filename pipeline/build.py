@@ -229,3 +229,10 @@ def markdown_report(spec: dict, gates, plots, notes, m: Manifest) -> str:
 
 
 __all__ = ["build", "BuildResult", "evaluate_gates", "np"]
+
+
+def build_job(manifest: str, outdir: str) -> dict:
+    """One batch job: build a manifest; the summary carries its gates (pipeline/batch.py)."""
+    result = build(manifest, outdir, f"auvmodel batch ({manifest})")
+    return {"spec": result.spec_path, "report": result.report_path,
+            "gates": [dict(g) for g in result.gates]}
