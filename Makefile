@@ -42,6 +42,7 @@ bench: $(STAMP) $(BEMSTAMP)
 	$(PY) benchmarks/bench_parse.py
 	$(PY) benchmarks/bench_help.py
 	$(PY) benchmarks/bench_wamit.py
+	$(PY) benchmarks/bench_batch.py
 	OMP_NUM_THREADS=1 $(BEMPY) benchmarks/bench_bem.py
 
 # Regenerate the CISCREA and bad-input fixtures (deterministic) and the exact-text goldens.

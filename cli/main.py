@@ -36,6 +36,8 @@ COMMANDS = {
               "Build many manifests in parallel; grouped failures, JSON and JUnit."),
     "diff": ("auvmodel.cli.batch", "diff",
              "Compare two specs number by number (exit 4 on drift)."),
+    "export": ("auvmodel.cli.export", "export",
+               "Export a spec for gz-sim, UUV Simulator, MSS (MAT) or as JSON."),
     "history": ("auvmodel.cli.history", "history",
                 "Converged value of one run's monitor history."),
     "formats": ("auvmodel.cli.formats", "formats", "List the input formats auvmodel reads."),

@@ -55,3 +55,26 @@ def test_diff_passes_within_and_fails_beyond_the_tolerance(tmp_path):
     assert CliRunner().invoke(cli, ["diff", str(a), str(b), "--rtol", "1e-5"]).exit_code == 0
     drift = CliRunner().invoke(cli, ["diff", str(a), str(b)])
     assert drift.exit_code == 4 and "damping.surge.nominal.quadratic" in drift.stdout
+
+
+def test_export_command_and_refusal(tmp_path):
+    import scipy.io
+    out = tmp_path / "b"
+    res = CliRunner().invoke(cli, ["build", str(CISCREA / "manifest.yaml"), "--outdir", str(out)])
+    assert res.exit_code == 0, res.stderr
+    for name in ("CISCREA.sdf", "CISCREA_uuv.urdf.xacro", "CISCREA.mat", "CISCREA.json"):
+        assert (out / name).exists(), name
+    sdf = ET.parse(out / "CISCREA.sdf").getroot()
+    assert float(next(sdf.iter("xUabsU")).text) < 0 and not list(sdf.iter("xUU"))
+    mat = scipy.io.loadmat(out / "CISCREA.mat", squeeze_me=True)
+    assert mat["vessel"]["MA"].item()[0, 0] > 0
+    spec = tmp_path / "mcc.yaml"
+    CliRunner().invoke(cli, ["added-mass", str(CISCREA.parent / "mcc" / "ciscrea_ma2_block.txt"),
+                             "--axes", "fossen", "-o", str(spec)])
+    refused = CliRunner().invoke(cli, ["export", str(spec), "--kind", "gz-sim",
+                                       "-o", str(tmp_path / "x.sdf")])
+    assert refused.exit_code == 1 and "positive definite" in refused.stderr
+    assert not (tmp_path / "x.sdf").exists()
+    ok = CliRunner().invoke(cli, ["export", str(out / "CISCREA.yaml"), "--kind", "json",
+                                  "-o", str(tmp_path / "c.json")])
+    assert ok.exit_code == 0 and json.loads((tmp_path / "c.json").read_text())

@@ -1,0 +1,60 @@
+"""Benchmarks of `auvmodel batch`:
+
+* 200 damping-only jobs of at least 0.5 s of work each, ``--jobs 2`` against ``--jobs 1``
+  (target ≥ 1.7× on 2 cores);
+* one batch of 200 small builds against 200 separate ``auvmodel build`` invocations of the
+  same manifests (target ≥ 10×).
+"""
+from __future__ import annotations
+
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+TABLE = ROOT / "fixtures" / "ciscrea" / "tables" / "table7_starccm.csv"
+N = 200
+
+
+def timed(fn) -> float:
+    t0 = time.perf_counter()
+    fn()
+    return time.perf_counter() - t0
+
+
+def main() -> int:
+    from auvmodel.pipeline.batch import Job, run_batch
+    heavy = [Job(f"j{k:03d}", "auvmodel.pipeline.batch:demo_job", {"n": k, "seconds": 0.5})
+             for k in range(N)]
+    t1 = timed(lambda: run_batch(heavy, 1))
+    t2 = timed(lambda: run_batch(heavy, 2))
+    print(f"{N} jobs of 0.5 s: --jobs 1 {t1:.1f} s, --jobs 2 {t2:.1f} s, "
+          f"speed-up {t1 / t2:.2f}x (target >= 1.7x)")
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        manifests = []
+        for k in range(N):
+            p = tmp / f"v{k:03d}.yaml"
+            p.write_text(f"auvmodel_manifest: 1\nname: v{k}\nfluid: {{rho: {1000 + k}.0}}\n"
+                         f"damping:\n  - {{file: {TABLE}}}\n")
+            manifests.append(p)
+        small = [Job(f"b{k:03d}", "auvmodel.pipeline.build:build_job",
+                     {"manifest": str(p), "outdir": str(tmp / "batch" / p.stem)})
+                 for k, p in enumerate(manifests)]
+        tb = timed(lambda: run_batch(small, 1))
+        exe = str(Path(sys.executable).parent / "auvmodel")
+
+        def separate():
+            for p in manifests:
+                subprocess.run([exe, "build", str(p), "--outdir", str(tmp / "cli" / p.stem)],
+                               check=True, capture_output=True)
+        tc = timed(separate)
+        print(f"{N} small builds: one batch {tb:.1f} s, {N} CLI invocations {tc:.1f} s, "
+              f"ratio {tc / tb:.1f}x (target >= 10x)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
