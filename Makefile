@@ -1,6 +1,6 @@
 # auvmodel — set-up, demo, tests and benchmarks.  Every target creates the virtual
 # environment it needs (.venv) and installs the project with all its extras (test, plot,
-# control).
+# control, dist; bem in .venv-bem).
 PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
@@ -19,7 +19,7 @@ CIS    := fixtures/ciscrea
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip "setuptools>=64" wheel
-	$(PY) -m pip install --quiet -e ".[test,plot,control]"
+	$(PY) -m pip install --quiet -e ".[test,plot,control,dist]"
 	@touch $(STAMP)
 
 $(BEMSTAMP): pyproject.toml

@@ -15,10 +15,12 @@ from .common import guarded, write_output
               help="Worker processes.")
 @click.option("--outdir", default="batch-out", show_default=True,
               type=click.Path(file_okay=False), help="One sub-folder per manifest.")
+@click.option("--scheduler", metavar="ADDRESS",
+              help="Submit the jobs to this dask.distributed scheduler (extra dist).")
 @click.option("--json", "json_path", type=click.Path(dir_okay=False), help="JSON summary.")
 @click.option("--junit", type=click.Path(dir_okay=False), help="JUnit XML for CI servers.")
 @guarded
-def batch(inputs, jobs_n, outdir, json_path, junit):
+def batch(inputs, jobs_n, outdir, scheduler, json_path, junit):
     """Build many manifests (files, or folders searched for *.yaml manifests).
 
     Goes on past failing jobs and groups the failures; exit 1 when a job failed, 3 when a
@@ -36,7 +38,7 @@ def batch(inputs, jobs_n, outdir, json_path, junit):
 
     def progress(done, total, result):
         click.echo(f"[{done}/{total}] {result.name}: {result.status}", err=True)
-    result = run_batch(jobs, jobs_n, progress)
+    result = run_batch(jobs, jobs_n, progress, scheduler=scheduler)
     click.echo(result.summary_table(), err=True)
     if json_path:
         write_output(result.as_json(), json_path)

@@ -218,8 +218,11 @@ class BatchResult:
 # --- running ---------------------------------------------------------------------------
 
 def run_batch(jobs: list[Job], jobs_n: int = 1,
-              progress: Callable[[int, int, JobResult], None] | None = None) -> BatchResult:
-    """Run every job; ``jobs_n`` > 1 uses a spawn process pool of that many workers.
+              progress: Callable[[int, int, JobResult], None] | None = None,
+              scheduler=None) -> BatchResult:
+    """Run every job; ``jobs_n`` > 1 uses a spawn process pool of that many workers;
+    ``scheduler`` (an address, or a dask.distributed Client/cluster) submits the jobs to a
+    dask.distributed cluster instead (extra ``dist``; no home-made scheduler).
 
     ``progress(done, total, result)`` is called in this process as each job ends (in
     completion order); the results are always in job order.
@@ -234,7 +237,9 @@ def run_batch(jobs: list[Job], jobs_n: int = 1,
     start = time.perf_counter()
     total = len(jobs)
     results: list[JobResult | None] = [None] * total
-    if jobs_n == 1 or total <= 1:
+    if scheduler is not None:
+        _run_on_dask(jobs, scheduler, results, progress)
+    elif jobs_n == 1 or total <= 1:
         for i, job in enumerate(jobs):
             results[i] = run_job(job)
             if progress is not None:
@@ -256,6 +261,33 @@ def run_batch(jobs: list[Job], jobs_n: int = 1,
                 if progress is not None:
                     progress(done, total, results[i])
     return BatchResult(tuple(results), time.perf_counter() - start, jobs_n)
+
+
+def _run_on_dask(jobs, scheduler, results, progress) -> None:
+    try:
+        from dask.distributed import Client, as_completed as dask_completed
+    except ImportError:
+        raise AuvModelError("running on a cluster needs dask.distributed",
+                            hint="install the dist extra: pip install 'auvmodel[dist]'") from None
+    own = not isinstance(scheduler, Client)
+    client = Client(scheduler) if own else scheduler
+    try:
+        futures = client.map(run_job, jobs, key=[f"auvmodel-{j.name}" for j in jobs],
+                             pure=False)
+        index = {f.key: i for i, f in enumerate(futures)}
+        done = 0
+        for fut in dask_completed(futures):
+            i = index[fut.key]
+            try:
+                results[i] = fut.result()
+            except Exception as exc:              # a worker died or the result was lost
+                results[i] = _crash(jobs[i], exc, "the cluster lost the job")
+            done += 1
+            if progress is not None:
+                progress(done, len(jobs), results[i])
+    finally:
+        if own:
+            client.close()
 
 
 def run_job(job: Job) -> JobResult:

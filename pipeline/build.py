@@ -130,6 +130,12 @@ def evaluate_gates(spec: dict, gates: dict) -> list[dict]:
                     if rmse is not None:
                         out.append({"name": f"rmse {dof}/{name}/{key}", "passed": rmse <= limit,
                                     "detail": f"{rmse:.4g} (limit {limit:g})"})
+    for dof, (lo, hi) in (gates.get("operating_range") or {}).items():
+        fitted = ((spec.get("damping", {}).get(dof) or {}).get("margin") or {}).get("speed_range")
+        ok = fitted is not None and abs(lo) <= fitted[1] and abs(hi) <= fitted[1]
+        out.append({"name": f"operating range {dof}", "passed": ok,
+                    "detail": f"[{lo:g}, {hi:g}] against the fitted |v| <= "
+                              f"{'none' if fitted is None else f'{fitted[1]:g}'}"})
     if gates.get("positive_definite") and spec.get("added_mass", {}).get("checks"):
         ok = spec["added_mass"]["checks"]["positive_definite"]
         out.append({"name": "added mass positive definite", "passed": bool(ok),

@@ -130,3 +130,20 @@ def test_results_and_errors_pickle_across_processes():
 def test_strip_paths():
     assert strip_paths("cannot read /tmp/x/y.csv or data/a.yaml") == "cannot read <path> or <path>"
     assert strip_paths("speeds in m/s, 1.5e3 N") == "speeds in m/s, 1.5e3 N"
+
+
+def test_dask_local_cluster_gives_the_same_results():
+    distributed = pytest.importorskip("dask.distributed",
+                                      reason="the dist extra (dask.distributed) is not installed")
+    from auvmodel.pipeline.batch import Job, run_batch
+    jobs = [Job(f"d{k}", "auvmodel.pipeline.batch:demo_job", {"n": k, "fail": k == 3})
+            for k in range(8)]
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            on_dask = run_batch(jobs, scheduler=client)
+    local = run_batch(jobs, 1)
+    assert [r.status for r in on_dask.results] == [r.status for r in local.results]
+    assert on_dask.exit_code == local.exit_code == 1
+    assert [r.summary for r in on_dask.results if r.status == "ok"] == \
+        [r.summary for r in local.results if r.status == "ok"]

@@ -76,3 +76,11 @@ def test_gate_failure_exits_3_and_manifest_errors_name_the_line(tmp_path):
     with pytest.raises(ParseError) as err:
         read_manifest(str(wrong))
     assert err.value.line == 3
+
+
+def test_operating_range_gate():
+    from auvmodel.pipeline.build import evaluate_gates
+    spec = {"damping": {"surge": {"margin": {"speed_range": [0.0, 0.5]}}}}
+    ok, bad = evaluate_gates(spec, {"operating_range": {"surge": [-0.4, 0.5]}})[0], \
+        evaluate_gates(spec, {"operating_range": {"surge": [0.0, 1.0]}})[0]
+    assert ok["passed"] and not bad["passed"] and "0.5" in bad["detail"]
