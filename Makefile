@@ -51,6 +51,7 @@ fixtures: $(STAMP)
 	$(PY) tools/make_added_mass_fixtures.py
 	$(PY) tools/make_experiment_fixtures.py
 	$(PY) tools/make_mesh_fixtures.py
+	$(PY) tools/make_ciscrea_pool.py
 
 goldens: $(STAMP)
 	$(PY) tools/make_goldens.py

@@ -76,6 +76,20 @@ def _damping(m: Manifest, spec: dict, command: str) -> None:
     from .damping import FitDampingOptions, fit_damping
     weights: dict[str, dict[str, float]] = {}
     for i, item in enumerate(m.data.get("damping") or []):
+        if "pool" in item:
+            from .experiment_pool import experiment_pool
+            table = item.get("thrust_table")
+            spec, results = experiment_pool(
+                m.file(item["pool"], "damping", i, "pool"),
+                None if table is None else m.file(table, "damping", i, "thrust_table"),
+                spec, command, item.get("source", "pool"), item.get("model", "both"),
+                bool(item.get("deduction", False)), bool(item.get("transient", False)),
+                item.get("inertia") or {}, float(item.get("tether_quadratic", 0.0)),
+                rho=item.get("rho"))
+            if "weight" in item:
+                for r in results:
+                    weights.setdefault(r.dof, {})[r.name] = float(item["weight"])
+            continue
         conv = {k: item.get(k) for k in ("velocity", "force", "axes", "moment_point")}
         opts = FitDampingOptions(dof=item.get("dof"), source=item.get("source"),
                                  format=item.get("format"), units=item.get("units"),

@@ -14,6 +14,7 @@
     damping:
       - {file: starccm/surge.yaml}
       - {file: published/cfx_table8.yaml, weight: 1.0}
+      - {pool: pool/runs.csv, thrust_table: pool/thrust.csv, source: pool, transient: false}
     compensator: {dof: yaw, target_linear: 1.2, range: [-4, 4], model: starccm, limit: 6,
                   warn_limits: false, use_intervals: true}
     overrides:                       # numbers the sources cannot give, visible in provenance
@@ -73,8 +74,9 @@ def read_manifest(path: str) -> Manifest:
             raise doc.error(f"'{section}' must be a list of sources", section)
         for i, item in enumerate(items):
             schema.mapping(doc, item, section, i)
-            if "file" not in item and "mesh" not in item and "primitives" not in item:
-                raise doc.error("a source needs 'file' (or 'mesh' / 'primitives')", section, i)
+            if not {"file", "mesh", "primitives", "pool"} & set(item):
+                raise doc.error("a source needs 'file' (or 'mesh', 'primitives', 'pool')",
+                                section, i)
     for i, kind in enumerate(data.get("exports") or []):
         if kind not in EXPORTS:
             raise doc.error(f"unknown export '{kind}'", "exports", i,

@@ -30,8 +30,14 @@ def test_damping_goldens(built):
     assert star["rmse"] == pytest.approx(0.0229391, rel=1e-4)
     heave = d["heave"]["sources"]["starccm"]["directions"]["positive"]
     assert heave["linear"]["state"] == "dropped"
-    assert d["surge"]["nominal"] == pytest.approx({"linear": 5.37945, "quadratic": 25.0})
-    assert round(d["surge"]["margin"]["quadratic"]["percent"], 1) == 14.4
+    # Table 9: the mean of the pool experiment (refitted from the synthetic log) and the CFX fit
+    assert round(d["surge"]["nominal"]["linear"], 3) == 5.379
+    assert d["surge"]["nominal"]["quadratic"] == pytest.approx(25.0, rel=1e-5)
+    pool = d["surge"]["sources"]["pool-experiment"]["directions"]["positive"]
+    assert pool["quadratic"]["value"] == pytest.approx(21.4, rel=1e-5)
+    assert pool["linear"]["value"] == pytest.approx(10.75, rel=1e-5)
+    cfx = d["surge"]["sources"]["cfx"]["directions"]["positive"]
+    assert cfx["quadratic"]["value"] == pytest.approx(28.7924, rel=1e-4)   # Table 7 CFX refit
     assert d["sway"]["nominal"] == {"linear": 4.88, "quadratic": 57.48}
     assert "Table 9" in d["sway"]["override"]["reason"]
     assert any("overridden by the manifest" in a for a in spec["provenance"]["assumptions"])
@@ -45,15 +51,23 @@ def test_compensator_rigid_body_and_added_mass(built):
     assert c["limits"]["steady_thrust_at_range_end"] == pytest.approx(4.0776)
     assert spec["rigid_body"]["mass_matrix"][0][0] == pytest.approx(15.643)
     assert spec["rigid_body"]["inertia_about_reference"][0][2] == pytest.approx(0.0029)
-    assert spec["added_mass"]["diagonal"] == pytest.approx([11.985, 20.261, 67.141, 0.385,
-                                                            0.791, 0.138])
-    assert spec["added_mass"]["effective_inertia"]["yaw"] == pytest.approx(0.3578 + 0.138)
+    am = spec["added_mass"]
+    import numpy as np
+    assert np.diag(am["sources"]["ciscrea_ma1"]["matrix"]) == pytest.approx(
+        [11.985, 20.261, 67.141, 0.385, 0.791, 0.138])                      # eq. 12
+    mcc = am["sources"]["ciscrea_ma2_block"]
+    assert np.diag(mcc["matrix"]) == pytest.approx([11.8, 17.9, 52.7, 0.91, 1.54, 0.0854])
+    assert not mcc["checks"]["positive_definite"]                          # eq. 13 alone
+    assert am["checks"]["positive_definite"]                               # the mean is PD
+    assert am["comparison"]["diagonal_percent"]["heave"] == pytest.approx(
+        100 * (52.7 - 67.141) / 67.141)                                    # Table 5
+    assert am["effective_inertia"]["yaw"] == pytest.approx(0.3578 + (0.138 + 0.0854) / 2)
 
 
 def test_report_and_plot(built):
     out, _, res = built
     report = (out / "CISCREA_report.md").read_text()
-    assert "| surge | 5.3795 | 25 |" in report and "23.7 %" in report
+    assert "| surge | 5.3794 | 25 |" in report and "23.7 %" in report
     assert "## Quality gates" in report and "FAIL" not in report
     assert (out / "CISCREA_damping.png").read_bytes()[:4] == b"\x89PNG"
 
