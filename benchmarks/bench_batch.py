@@ -24,21 +24,32 @@ def timed(fn) -> float:
     return time.perf_counter() - t0
 
 
-def main() -> int:
+def main(parts=("pool", "cli")) -> int:
     from auvmodel.pipeline.batch import Job, run_batch
+    if "pool" in parts:
+        pool_part(Job, run_batch)
+    if "cli" in parts:
+        cli_part(Job, run_batch)
+    return 0
+
+
+def pool_part(Job, run_batch) -> None:
     heavy = [Job(f"j{k:03d}", "auvmodel.pipeline.batch:demo_job", {"n": k, "seconds": 0.5})
              for k in range(N)]
     t1 = timed(lambda: run_batch(heavy, 1))
     t2 = timed(lambda: run_batch(heavy, 2))
     print(f"{N} jobs of 0.5 s: --jobs 1 {t1:.1f} s, --jobs 2 {t2:.1f} s, "
-          f"speed-up {t1 / t2:.2f}x (target >= 1.7x)")
+          f"speed-up {t1 / t2:.2f}x (target >= 1.7x)", flush=True)
+
+
+def cli_part(Job, run_batch) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         manifests = []
         for k in range(N):
             p = tmp / f"v{k:03d}.yaml"
             p.write_text(f"auvmodel_manifest: 1\nname: v{k}\nfluid: {{rho: {1000 + k}.0}}\n"
-                         f"damping:\n  - {{file: {TABLE}}}\n")
+                         f"damping:\n  - {{file: {TABLE}}}\nplots: false\n")
             manifests.append(p)
         small = [Job(f"b{k:03d}", "auvmodel.pipeline.build:build_job",
                      {"manifest": str(p), "outdir": str(tmp / "batch" / p.stem)})
@@ -51,10 +62,10 @@ def main() -> int:
                 subprocess.run([exe, "build", str(p), "--outdir", str(tmp / "cli" / p.stem)],
                                check=True, capture_output=True)
         tc = timed(separate)
-        print(f"{N} small builds: one batch {tb:.1f} s, {N} CLI invocations {tc:.1f} s, "
-              f"ratio {tc / tb:.1f}x (target >= 10x)")
-    return 0
+        print(f"{N} small builds (damping-only manifests, no plot): one batch {tb:.1f} s, "
+              f"{N} CLI invocations {tc:.1f} s, ratio {tc / tb:.1f}x (target >= 10x)",
+              flush=True)
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(tuple(sys.argv[1:]) or ("pool", "cli")))

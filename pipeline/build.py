@@ -186,7 +186,7 @@ def build(manifest_path: str, outdir: str, command: str) -> BuildResult:
         export(spec, kind, str(path))
         files.append(str(path))
     plots = []
-    if spec.get("damping"):
+    if spec.get("damping") and m.data.get("plots", True):
         try:
             from .plot import plot_damping
             png = out / f"{_slug(m.name)}_damping.png"

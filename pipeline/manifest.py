@@ -21,6 +21,7 @@
       damping: {sway: {linear: 4.88, quadratic: 57.48, reason: "seed 000 Table 9"}}
     exports: [json]
     gates: {max_margin_percent: 200, positive_definite: true}
+    plots: true                      # the damping plot (false for large batches)
 
 Paths are relative to the manifest; errors name the manifest's line.
 """
@@ -35,7 +36,7 @@ from auvmodel.parsers.records import DOFS
 from auvmodel.parsers.yamlfile import Located, load
 
 TOP = {"auvmodel_manifest", "name", "fluid", "reference_point", "rigid_body", "added_mass",
-       "damping", "compensator", "overrides", "exports", "gates"}
+       "damping", "compensator", "overrides", "exports", "gates", "plots"}
 EXPORTS = ("gz-sim", "uuv", "mss-mat", "json")
 
 
