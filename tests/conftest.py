@@ -36,3 +36,29 @@ def corpus_wamit() -> Path:
 @pytest.fixture
 def corpus_tracking() -> Path:
     return corpus_folder("tracking")
+
+
+def decoupled_spec(second_source: bool = True) -> dict:
+    """A test vehicle with its CG and CB at the reference point and W = B: every DOF
+    decoupled.  Damping from a "cfd" source and, unless asked not to, an "exp" source (so
+    the merged nominal carries intervals)."""
+    import numpy as np
+
+    from auvmodel.pipeline import spec as specs
+    from auvmodel.pipeline.rigid import put_rigid_body
+    spec = specs.new_spec("test", rho=1000.0, g=9.81)
+    for dof, lin, quad in (("surge", 2.0, 25.0), ("sway", 3.0, 48.0), ("heave", 1.0, 80.0),
+                           ("roll", 0.1, 0.5), ("pitch", 0.1, 0.5), ("yaw", 0.021, 0.2496)):
+        sources = [("cfd", lin, quad)] + ([("exp", lin * 1.2, quad * 0.9)] if second_source
+                                          else [])
+        for name, a, b in sources:
+            specs.put_damping_source(spec, dof, name, {
+                "symmetric": {"linear": a, "quadratic": b, "half_difference": [0.0, 0.0],
+                              "speed_range": [0.0, 1.0],
+                              "ci95": {"linear": None, "quadratic": None}},
+                "rho": None}, "fit-damping")
+        specs.remerge(spec, dof)
+    put_rigid_body(spec, "test", mass=15.5, r_g=(0, 0, 0), moments=(0.28, 0.34, 0.3578),
+                   volume=15.5 / 1000.0, r_b=(0, 0, 0))
+    spec["added_mass"] = {"matrix": np.diag([12.0, 20.3, 67.1, 0.385, 0.791, 0.138]).tolist()}
+    return spec

@@ -13,31 +13,9 @@ from auvmodel.cli.main import cli
 from auvmodel.pipeline import spec as specs
 from auvmodel.pipeline.linear_export import (linear_model_document, matlab_script, to_control)
 from auvmodel.pipeline.plant import corner_models, linearise, vehicle_from_spec
-from auvmodel.pipeline.rigid import put_rigid_body
 from auvmodel.pipeline.simulate import simulate, steady_speed
 
-from conftest import ROOT
-
-
-def decoupled_spec() -> dict:
-    """A vehicle with its CG and CB at the reference point and W = B: every DOF decoupled."""
-    spec = specs.new_spec("test", rho=1000.0, g=9.81)
-    for dof, lin, quad in (("surge", 2.0, 25.0), ("sway", 3.0, 48.0), ("heave", 1.0, 80.0),
-                           ("roll", 0.1, 0.5), ("pitch", 0.1, 0.5), ("yaw", 0.021, 0.2496)):
-        specs.put_damping_source(spec, dof, "cfd", {
-            "symmetric": {"linear": lin, "quadratic": quad, "half_difference": [0.0, 0.0],
-                          "speed_range": [0.0, 1.0], "ci95": {"linear": None, "quadratic": None}},
-            "rho": None}, "fit-damping")
-        specs.put_damping_source(spec, dof, "exp", {
-            "symmetric": {"linear": lin * 1.2, "quadratic": quad * 0.9,
-                          "half_difference": [0.0, 0.0], "speed_range": [0.0, 1.0],
-                          "ci95": {"linear": None, "quadratic": None}}, "rho": None},
-            "fit-damping")
-        specs.remerge(spec, dof)
-    put_rigid_body(spec, "test", mass=15.5, r_g=(0, 0, 0), moments=(0.28, 0.34, 0.3578),
-                   volume=15.5 / 1000.0, r_b=(0, 0, 0))
-    spec["added_mass"] = {"matrix": np.diag([12.0, 20.3, 67.1, 0.385, 0.791, 0.138]).tolist()}
-    return spec
+from conftest import ROOT, decoupled_spec
 
 
 @pytest.fixture

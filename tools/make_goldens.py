@@ -39,7 +39,7 @@ def render(files: list[str], options: dict) -> str:
 
 def render_matlab() -> str:
     sys.path.insert(0, str(ROOT / "tests"))
-    from test_pipeline_linear import decoupled_spec   # the test's own vehicle
+    from conftest import decoupled_spec               # the tests' own vehicle
     from auvmodel.pipeline.linear_export import matlab_script
     from auvmodel.pipeline.plant import vehicle_from_spec
     with warnings.catch_warnings():
