@@ -15,17 +15,10 @@ from .errors import ParseError
 from .records import ReportEntry, ReportTable, Table, XKind
 from .registry import register_format
 from .table import HeaderLayout, UnitsOption, parse_number, read_numeric_table, split_unit
-from .textfile import decode, head_lines, read_bytes
+from .textfile import decode, first_content, head_lines, read_bytes, sniff_sep
 from .units import lookup
 
 _QUOTED = re.compile(r'"((?:[^"]|"")*)"')
-
-
-def _first_content(lines: list[str]) -> int:
-    for i, line in enumerate(lines):
-        if line.strip():
-            return i
-    return -1
 
 
 def _csv_fields(line: str, sep: str = ",") -> list[str]:
@@ -46,7 +39,7 @@ def _is_numeric_row(line: str, sep: str) -> bool:
 
 
 def _need_header(lines: list[str], path) -> int:
-    i = _first_content(lines)
+    i = first_content(lines, comments=False)
     if i < 0:
         raise ParseError("the file is empty", path, 1, hint="re-export it from the solver")
     return i
@@ -67,7 +60,7 @@ def _reader(layout_fn, splitter=split_unit, dimensionless_when_absent=False, nam
 # --- STAR-CCM+ monitor and plot exports ---------------------------------------------------
 
 def _starccm_sniff(lines: list[str]) -> float:
-    i = _first_content(lines)
+    i = first_content(lines, comments=False)
     if i < 0 or not lines[i].lstrip("\ufeff").startswith('"'):
         return 0.0
     fields = _csv_fields(lines[i])
@@ -96,7 +89,7 @@ _REPORT_HEADER = re.compile(r"(?i)^\s*report\s*name\s*,\s*value\s*,\s*unit")
 
 
 def _report_sniff(lines: list[str]) -> float:
-    i = _first_content(lines)
+    i = first_content(lines, comments=False)
     return 1.0 if i >= 0 and _REPORT_HEADER.match(lines[i]) else 0.0
 
 
@@ -158,7 +151,7 @@ def _mondata_split(header: str) -> tuple[str, str | None]:
 
 
 def _post_sniff(lines: list[str]) -> float:
-    i = _first_content(lines)
+    i = first_content(lines, comments=False)
     if i >= 0 and lines[i].strip() == "[Name]":
         return 1.0
     return 0.8 if any(line.strip() == "[Data]" for line in lines[:50]) else 0.0
@@ -192,7 +185,7 @@ def _post_split(header: str) -> tuple[str, str | None]:
 # --- ANSYS Fluent report files and legacy monitors ----------------------------------------
 
 def _fluent_report_sniff(lines: list[str]) -> float:
-    i = _first_content(lines)
+    i = first_content(lines, comments=False)
     if i < 0 or len(lines) < i + 3 or not lines[i].strip().startswith('"'):
         return 0.0
     return 1.0 if lines[i + 2].strip().startswith('("') else 0.0
@@ -213,7 +206,7 @@ def _fluent_report_layout(lines: list[str], path: str) -> HeaderLayout:
 
 
 def _fluent_legacy_sniff(lines: list[str]) -> float:
-    i = _first_content(lines)
+    i = first_content(lines, comments=False)
     if i < 0 or len(lines) < i + 3:
         return 0.0
     first, second = lines[i].strip(), lines[i + 1].strip()
@@ -234,25 +227,11 @@ def _fluent_legacy_layout(lines: list[str], path: str) -> HeaderLayout:
 
 # --- plain sweep tables --------------------------------------------------------------------
 
-def _plain_header_index(lines: list[str]) -> int:
-    for i, line in enumerate(lines):
-        s = line.strip()
-        if s and not s.startswith("#"):
-            return i
-    return -1
-
-
-def _plain_sep(header: str) -> str:
-    counts = {sep: header.count(sep) for sep in ("\t", ";", ",")}
-    best = max(counts, key=counts.get)
-    return best if counts[best] else "ws"
-
-
 def _plain_sniff(lines: list[str]) -> float:
-    i = _plain_header_index(lines)
+    i = first_content(lines)
     if i < 0:
         return 0.0
-    sep = _plain_sep(lines[i])
+    sep = sniff_sep(lines[i], whitespace="ws")
     if sep == "ws":
         return 0.0
     if i + 1 >= len(lines) or not lines[i + 1].strip():
@@ -262,10 +241,10 @@ def _plain_sniff(lines: list[str]) -> float:
 
 
 def _plain_layout(lines: list[str], path: str) -> HeaderLayout:
-    i = _plain_header_index(lines)
+    i = first_content(lines)
     if i < 0:
         raise ParseError("the file is empty", path, 1)
-    sep = _plain_sep(lines[i])
+    sep = sniff_sep(lines[i], whitespace="ws")
     headers = tuple(f.strip().strip('"') for f in (_csv_fields(lines[i], sep)
                                                    if sep != "ws" else lines[i].split()))
     decimal = "."

@@ -19,7 +19,7 @@ import numpy as np
 from .errors import ParseError, UnitError
 from .records import DOFS, ROTATIONAL
 from .table import parse_number, split_unit
-from .textfile import read_text
+from .textfile import first_content, read_text, sniff_sep
 from .units import Dimension, lookup
 
 _PAIR = re.compile(r"([A-Za-z_][\w.]*)\s*=\s*(\"[^\"]*\"|\S+)")
@@ -39,22 +39,6 @@ def frozen_array(a, dtype=float) -> np.ndarray:
 def file_lines(path: str | Path) -> list[str]:
     """The lines of a text file (BOM stripped, any line ending); line ``i`` is ``lines[i-1]``."""
     return read_text(path).splitlines()
-
-
-def first_content(lines: list[str], start: int = 0, comments: bool = True) -> int:
-    """Index of the first non-blank line (skipping ``#`` comments when asked), or -1."""
-    for i in range(start, len(lines)):
-        s = lines[i].strip()
-        if s and not (comments and s.startswith("#")):
-            return i
-    return -1
-
-
-def sniff_sep(header: str) -> str:
-    """The delimiter of a header line: tab, ``;`` or ``,`` (most frequent), else ``" "``."""
-    counts = {sep: header.count(sep) for sep in ("\t", ";", ",")}
-    best = max(counts, key=counts.get)
-    return best if counts[best] else " "
 
 
 def split_fields(line: str, sep: str, n: int | None = None) -> list[str]:

@@ -69,3 +69,19 @@ def numbered_lines(text: str, start: int = 0) -> Iterator[tuple[int, str]]:
 
 def ends_with_newline(text: str) -> bool:
     return text.endswith(("\n", "\r"))
+
+
+def first_content(lines: list[str], start: int = 0, comments: bool = True) -> int:
+    """Index of the first non-blank line (skipping ``#`` comments when asked), or -1."""
+    for i in range(start, len(lines)):
+        s = lines[i].strip()
+        if s and not (comments and s.startswith("#")):
+            return i
+    return -1
+
+
+def sniff_sep(header: str, whitespace: str = " ") -> str:
+    """The delimiter of a header line: tab, ``;`` or ``,`` (most frequent), else *whitespace*."""
+    counts = {sep: header.count(sep) for sep in ("\t", ";", ",")}
+    best = max(counts, key=counts.get)
+    return best if counts[best] else whitespace
