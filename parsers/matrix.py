@@ -397,7 +397,7 @@ class HydroCoefficients:
                     present=None, path: str = "<arrays>", format: str = "arrays",
                     frame: str = WAMIT_ZUP, reference_point: str = WAMIT_ORIGIN,
                     ) -> "HydroCoefficients":
-        """Coefficients from arrays (e.g. a BEM run), for :func:`~.wamit.write_wamit_1`.
+        """Coefficients from arrays (e.g. a BEM run), for :func:`~.wamit.format_wamit_1`.
 
         ``zero``/``infinite``: n x n added mass at the limits; ``omegas`` [rad/s] with
         ``a`` and ``b`` of shape (len(omegas), n, n); ``present``: n x n mask of the

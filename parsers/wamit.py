@@ -12,9 +12,7 @@ rho to 1000 and ignore L, wrongly whenever L != 1).
 from __future__ import annotations
 
 import math
-import os
 import re
-import tempfile
 from pathlib import Path
 from typing import Literal, Sequence
 
@@ -222,9 +220,9 @@ def _fmt(x: float, digits: int) -> str:
     return " " * max(1, digits + 7 - len(s)) + s
 
 
-def write_wamit_1(path: str | Path, coefficients: HydroCoefficients, *, digits: int = 7,
-                  header: str | None = None, newline: str = "\n") -> None:
-    """Write coefficients as a WAMIT ``.1`` file, atomically (temporary file + rename).
+def format_wamit_1(coefficients: HydroCoefficients, *, digits: int = 7,
+                   header: str | None = None, newline: str = "\n") -> str:
+    """The text of a WAMIT ``.1`` file for these coefficients (the pipeline writes it).
 
     SI records are first made nondimensional with their own rho and L.  Blocks: PER = -1,
     PER = 0, then periods ascending (column 1 in the record's ``column1`` meaning); rows
@@ -241,26 +239,18 @@ def write_wamit_1(path: str | Path, coefficients: HydroCoefficients, *, digits: 
             if blk.b is not None:
                 row += _fmt(blk.b[i, j], digits)
             out.append(row)
-    target = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=target.name, suffix=".tmp", dir=target.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
-            fh.write(newline.join(out) + newline)
-        os.replace(tmp, target)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    return newline.join(out) + newline
 
 
-def write_wamit_1_matrix(path: str | Path, abar, *, digits: int = 7,
-                         header: str | None = None, newline: str = "\n") -> None:
-    """Write one nondimensional 6N x 6N added-mass matrix Abar = A / rho L^k as a ``.1``
+def format_wamit_1_matrix(abar, *, digits: int = 7, header: str | None = None,
+                          newline: str = "\n") -> str:
+    """The ``.1`` text of one nondimensional 6N x 6N added-mass matrix Abar = A / rho L^k as a ``.1``
     with both limit blocks (PER = -1 and PER = 0 equal: a body in an unbounded fluid),
-    all entries, in WAMIT's axes; see :func:`write_wamit_1`."""
+    all entries, in WAMIT's axes; see :func:`format_wamit_1`."""
     abar = np.asarray(abar, dtype=float)
-    write_wamit_1(path, HydroCoefficients.from_arrays(zero=abar, infinite=abar,
-                                                      units=NONDIMENSIONAL),
-                  digits=digits, header=header, newline=newline)
+    return format_wamit_1(HydroCoefficients.from_arrays(zero=abar, infinite=abar,
+                                                        units=NONDIMENSIONAL),
+                          digits=digits, header=header, newline=newline)
 
 
 # --- detection -----------------------------------------------------------------------------

@@ -99,12 +99,13 @@ def write_wamit_file(path: str, a_mesh: np.ndarray, rho: float, length: float, a
     """The solved matrix as a WAMIT ``.1`` (both limits, equal in an unbounded fluid), in
     WAMIT's z-up axes, nondimensionalised with ρ and the length scale (our own writer)."""
     from auvmodel.parsers.matrix import SI, Block, HydroCoefficients
-    from auvmodel.parsers.wamit import write_wamit_1
+    from auvmodel.parsers.wamit import format_wamit_1
+    from .atomic import write_atomic
     from . import matrix_checks as mc
     a = mc.to_fossen(a_mesh, "x-forward") if axes == "fossen" else a_mesh  # T = T⁻¹
     present = np.ones((6, 6), bool)
     lines = np.zeros((6, 6), np.int64)
     coef = HydroCoefficients(path, "wamit-1", 6, SI, Block(0.0, a, None, present, lines),
                              Block(np.inf, a, None, present, lines), (), rho, length)
-    write_wamit_1(path, coef, digits=9, header=f"auvmodel BEM (capytaine) added mass, "
-                  f"rho = {rho:g} kg/m^3, ULEN = {length:g} m, unbounded fluid")
+    write_atomic(path, format_wamit_1(coef, digits=9, header=f"auvmodel BEM (capytaine) added "
+                 f"mass, rho = {rho:g} kg/m^3, ULEN = {length:g} m, unbounded fluid"))

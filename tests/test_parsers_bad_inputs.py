@@ -171,26 +171,22 @@ def test_parse_errors_of_each_dialect_name_the_line(tmp_path, name, text, line, 
     assert err.value.line == line and str(err.value).startswith(f"{path}:{line}: ")
 
 
-def test_every_row_with_an_extra_field_is_refused(tmp_path):
+@pytest.mark.parametrize("rows, line", [
+    ("0.1,1,3\n0.2,2,4\n", 2),              # every row: the first one is named
+    ("0.1,1\n0.2,2,4\n0.3,3\n", 3),          # one row in the middle
+], ids=["every-row", "one-row"])
+def test_a_row_with_an_extra_field_is_refused(tmp_path, rows, line):
     path = tmp_path / "extra.csv"
-    path.write_text("speed (m/s),drag (N)\n0.1,1,3\n0.2,2,4\n")
+    path.write_text("speed (m/s),drag (N)\n" + rows)
     with pytest.raises(ParseError, match="3 fields where the header has 2") as err:
         registry.read(path)
-    assert err.value.line == 2
+    assert err.value.line == line
 
 
 def test_last_line_cut_after_the_delimiter_is_truncated(tmp_path):
     path = tmp_path / "cut.csv"
     path.write_text('"Iteration","Drag Monitor: Drag Monitor (N)"\n1,0.5\n2,')
     with pytest.raises(ParseError, match="truncated") as err:
-        registry.read(path)
-    assert err.value.line == 3
-
-
-def test_one_row_with_an_extra_field_is_refused(tmp_path):
-    path = tmp_path / "extra.csv"
-    path.write_text("speed (m/s),drag (N)\n0.1,1\n0.2,2,4\n0.3,3\n")
-    with pytest.raises(ParseError, match="3 fields where the header has 2") as err:
         registry.read(path)
     assert err.value.line == 3
 

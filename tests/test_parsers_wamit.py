@@ -316,25 +316,29 @@ def test_gdf_in_feet_twelve_numbers_a_line_and_refusals(tmp_path):
 
 # --- writer and round trips ----------------------------------------------------------------
 
+def _written(path, text: str):
+    path.write_bytes(text.encode())             # bytes: the line endings exactly as formatted
+    return path
+
+
 def test_writer_wamit_layout_exact_text(tmp_path):
     c = HydroCoefficients.from_arrays(
         zero=np.diag([1.30848e04, 2, 3, 4, 5, 6]), infinite=np.eye(6), omegas=[2 * math.pi / 4.5],
         a=[np.eye(6) * 7.972324e03], b=[np.eye(6) * 4.448559e03], units=NONDIMENSIONAL,
         present=np.eye(6, dtype=bool))
-    path = tmp_path / "w.1"
-    wamit.write_wamit_1(path, c, newline="\r\n")
+    path = _written(tmp_path / "w.1", wamit.format_wamit_1(c, newline="\r\n"))
     lines = path.read_bytes().decode().split("\r\n")
     assert lines[0] == " -1.000000E+00     1     1  1.308480E+04"
     assert lines[6] == "  0.000000E+00     1     1  1.000000E+00"
     assert lines[12] == "  4.500000E+00     1     1  7.972324E+03  4.448559E+03"
-    assert len(lines) == 19 and lines[-1] == "" and list(tmp_path.iterdir()) == [path]
+    assert len(lines) == 19 and lines[-1] == ""
     back = wamit.read_wamit_1(path, nondimensional=True)
     assert back.isclose(c, rtol=1e-6) and back.zero.present.sum() == 6
 
 
 def test_writer_round_trips_the_ciscrea_fixture(tmp_path):
     c = wamit.read_wamit_1(CIS / "ciscrea_ma1.1", rho=1025.0, length=0.5)
-    wamit.write_wamit_1(tmp_path / "rt.1", c, digits=17, header=" round trip")
+    _written(tmp_path / "rt.1", wamit.format_wamit_1(c, digits=17, header=" round trip"))
     back = wamit.read_wamit_1(tmp_path / "rt.1", rho=1025.0, length=0.5)
     assert back.isclose(c, rtol=1e-15) and back.header == "round trip"
 
@@ -361,7 +365,7 @@ def test_any_spd_matrix_written_as_wamit_reads_back(tmp_path_factory, run):
     c = HydroCoefficients.from_arrays(infinite=a, zero=a, omegas=[omega], a=[a], b=[b],
                                       units=SI, rho=rho, length=length)
     path = tmp_path_factory.mktemp("rt") / "m.1"
-    wamit.write_wamit_1(path, c, digits=17)
+    _written(path, wamit.format_wamit_1(c, digits=17))
     back = wamit.read_wamit_1(path, rho=rho, length=length)
     assert_allclose(back.added_mass("infinite").values, a, rtol=1e-10)
     assert_allclose(back.damping(omega).values, b, rtol=1e-10)
@@ -501,7 +505,7 @@ def test_out_with_two_bodies_in_feet(tmp_path):
 def test_write_one_matrix_as_both_limits(tmp_path):
     abar = T @ MA1 @ T / (1025.0 * 0.5 ** np.array(
         [[3 + (i >= 3) + (j >= 3) for j in range(6)] for i in range(6)]))
-    wamit.write_wamit_1_matrix(tmp_path / "m.1", abar, digits=17)
+    _written(tmp_path / "m.1", wamit.format_wamit_1_matrix(abar, digits=17))
     back = wamit.read_wamit_1(tmp_path / "m.1", rho=1025.0, length=0.5, require="both")
     assert_allclose(T @ back.added_mass("zero").values @ T, MA1, rtol=1e-14, atol=1e-16)
     assert_array_equal(back.zero.a, back.infinite.a)
