@@ -86,6 +86,7 @@ def parse_units(values: tuple[str, ...]):
     return out
 
 
+# parsers.records.DOFS, spelled out: importing it pulls numpy into every `--help` start-up
 DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 DOF_CHOICE = click.Choice(list(DOFS))
 

@@ -20,7 +20,6 @@ is out of scope and refused with a clear error.
 """
 from __future__ import annotations
 
-import hashlib
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,6 +30,8 @@ import numpy as np
 from auvmodel.parsers import registry
 from auvmodel.parsers.errors import FitError, FitWarning, ParseError
 from auvmodel.parsers.records import Column, Table
+
+from .sweep import file_sha256
 
 Goal = Literal["minimum", "maximum"]
 _QUANTITY_DIMENSIONS = ("force", "moment", "torque", "power", "pressure")
@@ -331,6 +332,4 @@ def design_sweep(path: str | Path, *, parameter: str | int = 0,
             ch = Change(float(x[i0]), float(x[i1]), float(y[i0]), float(y[i1]),
                         float(pct), float(-pct))
         results.append(QuantitySweep(q.name, q.unit_text, fit, optimum, raw, ch))
-    with open(path, "rb") as fh:
-        digest = hashlib.sha256(fh.read()).hexdigest()
-    return DesignSweep(path, digest, pcol.name, pcol.unit_text, goal, tuple(results))
+    return DesignSweep(path, file_sha256(path), pcol.name, pcol.unit_text, goal, tuple(results))

@@ -23,7 +23,6 @@ the in-phase part: M_A = (F_s + C·a)/(aω²) − m.
 """
 from __future__ import annotations
 
-import hashlib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal, Sequence
@@ -32,13 +31,14 @@ import numpy as np
 
 from auvmodel.parsers import registry
 from auvmodel.parsers.errors import FitError, ParseError
-from auvmodel.parsers.records import Column, Table
+from auvmodel.parsers.records import DOFS, Column, Table
+
+from .sweep import file_sha256
 
 Motion = Literal["surge", "sway", "heave", "roll", "pitch", "yaw"]
 Nondim = Literal["prime", "bis", "none"]
 FrequencyUnit = Literal["Hz", "rad/s"]
 
-DOFS: tuple[str, ...] = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 FORCE_LETTER = dict(zip(DOFS, "XYZKMN"))
 VELOCITY_LETTER = dict(zip(DOFS, "uvwpqr"))
 _FORCE_ALIASES = {"surge": ("fx", "x", "surge", "drag"), "sway": ("fy", "y", "sway"),
@@ -274,11 +274,6 @@ def _motion_column(table: Table, motion: str, selector: str | None, path: str) -
     return hits[0] if len(hits) == 1 else None
 
 
-def _sha(path: str) -> str:
-    with open(path, "rb") as fh:
-        return hashlib.sha256(fh.read()).hexdigest()
-
-
 # --------------------------------------------------------------------------- nondim
 
 def _nondim_factors(force_dof: str, motion: str, system: Nondim, rho, length, speed,
@@ -487,7 +482,7 @@ def _one_run(path, mpath, motion, motion_column, forces, a_given, f_given, f_uni
                   f"{F}_{v}": float(-d / factors["velocity"])}
         coefs.append(Coefficient(dof, float(ma), float(ma_s), float(d), float(d_s), sname, nd,
                                  hf))
-    return PmmRun(path, _sha(path), mpath, float(amp), float(omega), phase, a_src, f_src,
+    return PmmRun(path, file_sha256(path), mpath, float(amp), float(omega), phase, a_src, f_src,
                   motion_resid, tuple(coefs))
 
 
@@ -610,6 +605,6 @@ def steady_coefficients(path: str | Path, *, force: str, terms: Sequence[str],
             nd.append(None)
         else:
             nd.append(float(c / (0.5 * rho * length ** (2 + k) * speed ** (2 - nf))))
-    return SteadyFit(path, _sha(path), fcol.name, dof, tuple(terms),
+    return SteadyFit(path, file_sha256(path), fcol.name, dof, tuple(terms),
                      tuple(float(c) for c in coef), tuple(float(s) for s in std),
                      float(np.sqrt(s2)), n, tuple(nd), note)

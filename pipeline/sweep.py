@@ -38,9 +38,13 @@ class InputFile:
 
     @classmethod
     def of(cls, path: str, read_as: str) -> "InputFile":
-        with open(path, "rb") as fh:
-            digest = hashlib.sha256(fh.read()).hexdigest()
-        return cls(str(path), digest, read_as)
+        return cls(str(path), file_sha256(path), read_as)
+
+
+def file_sha256(path: str) -> str:
+    """The content hash that provenance records carry for an input file."""
+    with open(path, "rb") as fh:
+        return hashlib.sha256(fh.read()).hexdigest()
 
 
 @dataclass(frozen=True)

@@ -166,3 +166,9 @@ def test_x_kind_option_names_an_unlabelled_first_column(tmp_path):
                                    "--units", "case=m/s", "-q"])
     assert res.exit_code == 0, res.stderr
     assert yaml.safe_load(res.stdout)["damping"]["surge"]["nominal"]["quadratic"] > 20
+
+
+def test_the_cli_dof_names_are_the_parsers_ones():
+    from auvmodel.cli.common import DOFS as cli_dofs
+    from auvmodel.parsers.records import DOFS
+    assert cli_dofs == DOFS
