@@ -17,7 +17,7 @@ from typing import Callable, Iterable, Iterator
 import numpy as np
 
 from .errors import ParseError, UnitError
-from .records import DOFS, ROTATIONAL
+from .records import DOFS, ROTATIONAL, frozen_array
 from .table import parse_number, split_unit
 from .textfile import first_content, read_text, sniff_sep
 from .units import Dimension, lookup
@@ -27,13 +27,6 @@ _ONE = re.compile(r"^([A-Za-z_][\w.]*)\s*:\s*(\S.*?)\s*$")
 _TIMECODE = re.compile(r"^(\d{1,2}):([0-5]\d):([0-5]\d)([:;])(\d{1,3})$")
 _DIRECTIONS = {"+1": 1, "1": 1, "+": 1, "+1.0": 1, "1.0": 1, "-1": -1, "-": -1, "-1.0": -1,
                "\u22121": -1, "\u2212": -1}
-
-
-def frozen_array(a, dtype=float) -> np.ndarray:
-    """A read-only copy of ``a``."""
-    arr = np.array(a, dtype=dtype, copy=True)
-    arr.setflags(write=False)
-    return arr
 
 
 def file_lines(path: str | Path) -> list[str]:

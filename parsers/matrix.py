@@ -19,7 +19,7 @@ from typing import Literal, Mapping
 import numpy as np
 
 from .errors import ConventionError, ParseError
-from .records import DOFS
+from .records import DOFS, frozen_array
 
 Quantity = Literal["added_mass", "radiation_damping", "hydrostatic_restoring"]
 ADDED_MASS: Quantity = "added_mass"
@@ -116,12 +116,6 @@ def dof_labels(n: int) -> tuple[str, ...]:
     return tuple(f"{DOFS[i % 6]}{i // 6 + 1}" for i in range(n))
 
 
-def _ro(a, dtype=float) -> np.ndarray:
-    arr = np.array(a, dtype=dtype, copy=True)
-    arr.setflags(write=False)
-    return arr
-
-
 def check_positive(value, name: str, path: str | None, hint: str) -> float:
     """A finite positive physical input (rho, L, g), or a ConventionError."""
     try:
@@ -157,13 +151,13 @@ class Matrix6:
     provenance: Mapping[str, str] = field(default_factory=dict)
 
     def __post_init__(self):
-        values = _ro(self.values)
+        values = frozen_array(self.values)
         n = values.shape[0] if values.ndim == 2 else 0
         if values.ndim != 2 or values.shape != (n, n) or n == 0 or n % 6:
             raise ValueError(f"a Matrix6 is 6N x 6N, not {values.shape}")
         object.__setattr__(self, "values", values)
-        object.__setattr__(self, "lines", _ro(self.lines, np.int64))
-        object.__setattr__(self, "present", _ro(self.present, bool))
+        object.__setattr__(self, "lines", frozen_array(self.lines, np.int64))
+        object.__setattr__(self, "present", frozen_array(self.present, bool))
         object.__setattr__(self, "provenance", dict(self.provenance))
 
     @property
@@ -210,11 +204,11 @@ class Block:
     lines: np.ndarray
 
     def __post_init__(self):
-        object.__setattr__(self, "a", _ro(self.a))
+        object.__setattr__(self, "a", frozen_array(self.a))
         if self.b is not None:
-            object.__setattr__(self, "b", _ro(self.b))
-        object.__setattr__(self, "present", _ro(self.present, bool))
-        object.__setattr__(self, "lines", _ro(self.lines, np.int64))
+            object.__setattr__(self, "b", frozen_array(self.b))
+        object.__setattr__(self, "present", frozen_array(self.present, bool))
+        object.__setattr__(self, "lines", frozen_array(self.lines, np.int64))
 
     @property
     def kind(self) -> Literal["zero", "infinite", "wave"]:
@@ -285,12 +279,12 @@ class HydroCoefficients:
     @property
     def omegas(self) -> np.ndarray:
         """[rad/s] of the wave-frequency blocks, ascending."""
-        return _ro([b.omega for b in self.blocks])
+        return frozen_array([b.omega for b in self.blocks])
 
     @property
     def periods(self) -> np.ndarray:
         """[s] of the wave-frequency blocks (descending, as omega ascends)."""
-        return _ro([b.period for b in self.blocks])
+        return frozen_array([b.period for b in self.blocks])
 
     def all_blocks(self) -> tuple[Block, ...]:
         return tuple(b for b in (self.zero, self.infinite) if b is not None) + self.blocks
@@ -480,8 +474,8 @@ class PanelMesh:
     format: str = "wamit-gdf"
 
     def __post_init__(self):
-        object.__setattr__(self, "vertices", _ro(self.vertices).reshape(-1, 4, 3))
-        object.__setattr__(self, "lines", _ro(self.lines, np.int64))
+        object.__setattr__(self, "vertices", frozen_array(self.vertices).reshape(-1, 4, 3))
+        object.__setattr__(self, "lines", frozen_array(self.lines, np.int64))
 
     @property
     def n_panels(self) -> int:

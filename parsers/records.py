@@ -20,8 +20,9 @@ SWEEP_KINDS: tuple[XKind, ...] = ("speed", "angular_rate")
 UnitSource = Literal["file", "file-dimensionless", "user", "si-assumed", "none"]
 
 
-def _frozen(a, dtype=float) -> np.ndarray:
-    """A read-only array; copied unless it already is a read-only array (a parser's view)."""
+def frozen_array(a, dtype=float) -> np.ndarray:
+    """A read-only array; copied unless it already is a read-only array (a parser's view,
+    which nobody can write through: copying a million-row column again would be waste)."""
     arr = np.asarray(a, dtype=dtype)
     if arr.flags.writeable:
         arr = arr.copy()
@@ -42,7 +43,7 @@ class Column:
     line: int | None = None       # file line of the header that names this column
 
     def __post_init__(self):
-        object.__setattr__(self, "values", _frozen(self.values))
+        object.__setattr__(self, "values", frozen_array(self.values))
 
     def si(self, path: str, dimension: Dimension | tuple[Dimension, ...] | None = None
            ) -> np.ndarray:
@@ -89,7 +90,7 @@ class Table:
     meta: Mapping[str, str] = field(default_factory=dict)
 
     def __post_init__(self):
-        object.__setattr__(self, "row_lines", _frozen(self.row_lines, np.int64))
+        object.__setattr__(self, "row_lines", frozen_array(self.row_lines, np.int64))
 
     @property
     def is_history(self) -> bool:

@@ -29,18 +29,12 @@ import numpy as np
 
 from auvmodel.parsers import registry
 from auvmodel.parsers.errors import FitError, FitWarning, ParseError
-from auvmodel.parsers.records import Column, Table
+from auvmodel.parsers.records import Column, Table, frozen_array
 
 from .sweep import file_sha256
 
 Goal = Literal["minimum", "maximum"]
 _QUANTITY_DIMENSIONS = ("force", "moment", "torque", "power", "pressure")
-
-
-def _ro(a) -> np.ndarray:
-    arr = np.array(a, dtype=float)
-    arr.setflags(write=False)
-    return arr
 
 
 @dataclass(frozen=True, eq=False)
@@ -56,8 +50,8 @@ class PolynomialFit:
     cv_scores: dict                  # order → LOO RMS prediction error (when chosen by CV)
 
     def __post_init__(self):
-        object.__setattr__(self, "coefficients", _ro(self.coefficients))
-        object.__setattr__(self, "covariance", _ro(self.covariance))
+        object.__setattr__(self, "coefficients", frozen_array(self.coefficients))
+        object.__setattr__(self, "covariance", frozen_array(self.covariance))
 
     def __call__(self, x):
         return np.polynomial.polynomial.polyval(x, self.coefficients)
