@@ -25,7 +25,7 @@ def timed(fn) -> float:
 
 
 def main(parts=("pool", "cli")) -> int:
-    from auvmodel.pipeline.batch import Job, run_batch
+    from auvmodel.pipeline.build.batch import Job, run_batch
     if "pool" in parts:
         pool_part(Job, run_batch)
     if "cli" in parts:
@@ -34,7 +34,7 @@ def main(parts=("pool", "cli")) -> int:
 
 
 def pool_part(Job, run_batch) -> None:
-    heavy = [Job(f"j{k:03d}", "auvmodel.pipeline.batch:demo_job", {"n": k, "seconds": 0.5})
+    heavy = [Job(f"j{k:03d}", "auvmodel.pipeline.build.batch:demo_job", {"n": k, "seconds": 0.5})
              for k in range(N)]
     t1 = timed(lambda: run_batch(heavy, 1))
     t2 = timed(lambda: run_batch(heavy, 2))
@@ -51,7 +51,7 @@ def cli_part(Job, run_batch) -> None:
             p.write_text(f"auvmodel_manifest: 1\nname: v{k}\nfluid: {{rho: {1000 + k}.0}}\n"
                          f"damping:\n  - {{file: {TABLE}}}\nplots: false\n")
             manifests.append(p)
-        small = [Job(f"b{k:03d}", "auvmodel.pipeline.build:build_job",
+        small = [Job(f"b{k:03d}", "auvmodel.pipeline.build.build:build_job",
                      {"manifest": str(p), "outdir": str(tmp / "batch" / p.stem)})
                  for k, p in enumerate(manifests)]
         tb = timed(lambda: run_batch(small, 1))

@@ -54,8 +54,8 @@ def myring(x: float, length=2.0, d=0.3, nose=0.4, tail=0.6) -> float:
 def main() -> int:
     import capytaine as cpt
     cpt.set_logging("ERROR")
-    from auvmodel.pipeline import bem
-    from auvmodel.pipeline.mesh_shapes import box, revolution
+    from auvmodel.pipeline.added_mass.bem import solver as bem
+    from auvmodel.pipeline.added_mass.mesh_shapes import box, revolution
 
     cases = [("box, 2 planes", box((0.525, 0.406, 0.395), (24, 18, 18)), "xOz+yOz", ">= 3x"),
              ("AUV hull, axisymmetric", revolution(myring, 0.0, 2.0, 64, 48), "rotation-48",

@@ -62,8 +62,8 @@ def added_mass(sources, rho, length, out_file, gdf, format_, units, negative, ax
     Every matrix is converted to positive added mass in Fossen body axes at the spec's
     reference point; symmetry and positive definiteness are checked and reported.
     """
-    from auvmodel.pipeline import spec as specs
-    from auvmodel.pipeline.added_mass_run import run_added_mass
+    from auvmodel.pipeline.core import spec as specs
+    from auvmodel.pipeline.stages.added_mass import run_added_mass
 
     if (depth is not None or depth_study) and not mesh:
         raise click.UsageError("--depth and --depth-study need --mesh")
@@ -74,12 +74,12 @@ def added_mass(sources, rho, length, out_file, gdf, format_, units, negative, ax
             depth_study = tuple(depth_study) + tuple(float(x) for x in sources)
         except ValueError:
             raise click.UsageError("--depth-study takes depths [m] and no added-mass files")
-        from auvmodel.pipeline.added_mass_surface import depth_study_report
+        from auvmodel.pipeline.stages.added_mass_surface import depth_study_report
         write_output(specs.dump_plain(depth_study_report(mesh, rho, list(depth_study),
                                                          mesh_units)), out)
         return
     if depth is not None:
-        from auvmodel.pipeline.added_mass_surface import near_surface_report
+        from auvmodel.pipeline.stages.added_mass_surface import near_surface_report
         write_output(specs.dump_plain(near_surface_report(mesh, rho, depth, list(omegas),
                                                           mesh_units)), out)
         return

@@ -26,13 +26,13 @@ def batch(inputs, jobs_n, outdir, scheduler, json_path, junit):
     Goes on past failing jobs and groups the failures; exit 1 when a job failed, 3 when a
     quality gate failed.
     """
-    from auvmodel.pipeline.batch import Job, run_batch
+    from auvmodel.pipeline.build.batch import Job, run_batch
     manifests = []
     for item in inputs:
         p = Path(item)
         manifests += sorted(x for x in p.rglob("*.yaml") if _is_manifest(x)) if p.is_dir() \
             else [p]
-    jobs = [Job(f"{i:03d}-{m.stem}", "auvmodel.pipeline.build:build_job",
+    jobs = [Job(f"{i:03d}-{m.stem}", "auvmodel.pipeline.build.build:build_job",
                 {"manifest": str(m), "outdir": str(Path(outdir) / f"{i:03d}-{m.stem}")})
             for i, m in enumerate(manifests)]
 
@@ -63,8 +63,8 @@ def _is_manifest(path: Path) -> bool:
 @guarded
 def diff(a, b, rtol, atol):
     """Compare two specs number by number, ignoring provenance; exit 4 on drift."""
-    from auvmodel.pipeline import spec as specs
-    from auvmodel.pipeline.spec_diff import diff_specs
+    from auvmodel.pipeline.core import spec as specs
+    from auvmodel.pipeline.core.diff import diff_specs
     result = diff_specs(specs.load(a), specs.load(b), rtol, atol)
     click.echo(specs.dump_plain(result.as_block()), nl=False)
     if result.drift:

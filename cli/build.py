@@ -18,7 +18,7 @@ def build(manifest, outdir):
 
     Exit 3 when a quality gate of the manifest fails.
     """
-    from auvmodel.pipeline.build import build as run
+    from auvmodel.pipeline.build.build import build as run
     result = run(manifest, outdir, command_line())
     for path in (result.spec_path, result.report_path, *result.files):
         click.echo(f"wrote {path}", err=True)

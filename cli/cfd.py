@@ -12,7 +12,7 @@ def cfd():
 
 
 def _emit(block: dict, out: str | None) -> None:
-    from auvmodel.pipeline import spec as specs
+    from auvmodel.pipeline.core import spec as specs
     write_output(specs.dump_plain(block), out)
 
 
@@ -36,7 +36,7 @@ def _emit(block: dict, out: str | None) -> None:
 def mesh_study(table, quantity, face_size, cells, dimensions, formal_order, high_order,
                selected, tolerance, out):
     """Relative changes, observed order, Richardson extrapolation and GCI (Celik et al. 2008)."""
-    from auvmodel.pipeline.cfd_mesh import mesh_study as run
+    from auvmodel.pipeline.cfd.mesh_study import mesh_study as run
     _emit(run(table, quantity=quantity, face_size=face_size, cells=cells,
               dimensions=dimensions, formal_order=formal_order, high_order=high_order,
               selected=selected, tolerance_percent=tolerance).as_block(), out)
@@ -54,7 +54,7 @@ def mesh_study(table, quantity, face_size, cells, dimensions, formal_order, high
 @guarded
 def validate(table, experiment, numerical, printed, tolerance, format_, out):
     """Numerical against experimental values per speed: errors, mean, maximum, pass/fail."""
-    from auvmodel.pipeline.cfd_validate import validate as run
+    from auvmodel.pipeline.cfd.validate import validate as run
     result = run(table, experiment=experiment, numerical=numerical, printed=printed,
                  tolerance_percent=tolerance, format=format_)
     _emit(result.as_block(), out)
@@ -83,7 +83,7 @@ def validate(table, experiment, numerical, printed, tolerance, format_, out):
 def sweep(table, parameter, quantities, order, goal, tie_tolerance, change, baseline, final,
           out):
     """A quantity against a design parameter: polynomial fit, optimum and bracket, raw best."""
-    from auvmodel.pipeline.design_sweep import design_sweep
+    from auvmodel.pipeline.cfd.design_sweep import design_sweep
     param = int(parameter) if parameter.isdigit() else parameter
     if order not in ("cv", "none") and not order.isdigit():
         raise click.BadParameter("an integer, 'cv' or 'none'", param_hint="--order")
@@ -125,7 +125,7 @@ def sweep(table, parameter, quantities, order, goal, tie_tolerance, change, base
 def pmm(histories, motion, amplitude, frequency, frequency_unit, trim, body_mass, restoring,
         rho, length, speed, nondim, into, out):
     """Added mass and damping from forced harmonic motion: F = F0 + Fs sin wt + Fc cos wt."""
-    from auvmodel.pipeline.pmm import pmm_analysis
+    from auvmodel.pipeline.cfd.pmm import pmm_analysis
 
     def one_or_many(values):
         return None if not values else (values[0] if len(values) == 1 else list(values))
@@ -134,8 +134,8 @@ def pmm(histories, motion, amplitude, frequency, frequency_unit, trim, body_mass
                           trim=trim, body_mass=body_mass, restoring_stiffness=restoring,
                           rho=rho, length=length, speed=speed, nondim=nondim)
     if into:
-        from auvmodel.pipeline import spec as specs
-        from auvmodel.pipeline.cfd_pmm_spec import put_pmm_sources
+        from auvmodel.pipeline.core import spec as specs
+        from auvmodel.pipeline.stages.cfd_pmm import put_pmm_sources
         from .common import command_line
         spec, written = put_pmm_sources(specs.read_spec_for_update(into), result.as_block(),
                                         command_line(), rho)
@@ -155,7 +155,7 @@ def pmm(histories, motion, amplitude, frequency, frequency_unit, trim, body_mass
 @guarded
 def steady(table, force, terms, rho, length, speed, out):
     """Hydrodynamic derivatives from steady straight-line and drift runs (least squares)."""
-    from auvmodel.pipeline.pmm import steady_coefficients
+    from auvmodel.pipeline.cfd.pmm import steady_coefficients
     _emit(steady_coefficients(table, force=force, terms=list(terms), rho=rho, length=length,
                               speed=speed).as_block(), out)
 
@@ -176,6 +176,6 @@ def steady(table, force, terms, rho, length, speed, out):
 @guarded
 def setup(length, speeds, fluid, temperature, y_plus, correlation, out):
     """Reynolds number, regime, fluid domain and first-cell height before a CFD run."""
-    from auvmodel.pipeline.cfd_setup import cfd_setup
+    from auvmodel.pipeline.cfd.setup import cfd_setup
     _emit(cfd_setup(length, list(speeds), fluid=fluid, temperature=temperature, y_plus=y_plus,
                     correlation=correlation).as_block(), out)

@@ -42,7 +42,7 @@ def write_output(text: str, out: str | None) -> None:
     if out is None:
         click.echo(text, nl=False)
         return
-    from auvmodel.pipeline.atomic import write_atomic
+    from auvmodel.pipeline.core.atomic import write_atomic
     write_atomic(out, text)
     click.echo(f"wrote {out}", err=True)
 

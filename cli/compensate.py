@@ -39,9 +39,9 @@ def compensate(spec_path, dof, d_la, target_margin, speed_range, nominal_coeffs,
     tau_com = (D_LA - D_LD - D_ND|x|) x is subtracted from the controller's command; the
     plant then has the linear damping D_LA + delta(x), delta = (D_N - D_ND)|x| + (D_L - D_LD).
     """
-    from auvmodel.pipeline import spec as specs
-    from auvmodel.pipeline.compensate import compensate as run
-    from auvmodel.pipeline.report import compensator_report
+    from auvmodel.pipeline.core import spec as specs
+    from auvmodel.pipeline.stages.compensate import compensate as run
+    from auvmodel.pipeline.damping.report import compensator_report
 
     spec = specs.load(spec_path) if spec_path else None
     if spec is None and out:

@@ -39,9 +39,9 @@ def experiment():
 def pool(log, thrust_table, deduction, transient, inertia, tether_quadratic, thrust_sigma,
          model, source, rho, plot, out, quiet):
     """Steady speed against thrust from a camera-timing log, fitted like a CFD sweep."""
-    from auvmodel.pipeline import spec as specs
-    from auvmodel.pipeline.experiment_pool import experiment_pool
-    from auvmodel.pipeline.report import damping_report
+    from auvmodel.pipeline.core import spec as specs
+    from auvmodel.pipeline.stages.experiment_pool import experiment_pool
+    from auvmodel.pipeline.damping.report import damping_report
 
     spec = specs.read_spec_for_update(out) if out else None
     spec, results = experiment_pool(log, thrust_table, spec, command_line(), source, model,
@@ -49,7 +49,7 @@ def pool(log, thrust_table, deduction, transient, inertia, tether_quadratic, thr
                                     tether_quadratic, thrust_sigma / 100, rho=rho)
     dofs = sorted({r.dof for r in results})
     if plot:
-        from auvmodel.pipeline.plot import plot_damping
+        from auvmodel.pipeline.damping.plot import plot_damping
         plot_damping(spec, plot, dofs)
     write_output(specs.dump(spec), out)
     if not quiet:
@@ -80,14 +80,14 @@ def decay(tracks, setup_path, ratio, rho_full, select, coupling, damping, source
     """Added mass and damping from free-decay tracks of a pendulum or torsion rig."""
     import yaml
 
-    from auvmodel.pipeline import spec as specs
-    from auvmodel.pipeline.experiment_decay import experiment_decay
+    from auvmodel.pipeline.core import spec as specs
+    from auvmodel.pipeline.stages.experiment_decay import experiment_decay
 
     spec = specs.read_spec_for_update(out) if out else None
     spec, analysis = experiment_decay(list(tracks), setup_path, spec, command_line(), source,
                                       ratio, rho_full, select, coupling, damping)
     if plot:
-        from auvmodel.pipeline.plot import plot_decay
+        from auvmodel.pipeline.damping.plot import plot_decay
         plot_decay(analysis.runs, plot)
     write_output(specs.dump(spec), out)
     block = spec["added_mass"]["experiments"][source]

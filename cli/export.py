@@ -23,8 +23,8 @@ def export(spec_path, kind, out, legacy_added_mass, link_origin):
 
     A non-positive-definite added mass or a non-dissipative damping is refused (exit 1).
     """
-    from auvmodel.pipeline import spec as specs
-    from auvmodel.pipeline.exports import export as run
+    from auvmodel.pipeline.core import spec as specs
+    from auvmodel.pipeline.exports.common import export as run
     options = {}
     if link_origin:
         options["link_origin"] = tuple(link_origin)

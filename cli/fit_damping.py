@@ -61,10 +61,10 @@ def fit_damping(files, dof, source, format_, units, column, x_kind, model, veloc
     one monitor history per speed) or published fits (YAML/CSV).  Without -o the spec goes
     to stdout; inputs are never modified.
     """
-    from auvmodel.pipeline import spec as specs
-    from auvmodel.pipeline.convergence import criteria_from_options
-    from auvmodel.pipeline.damping import FitDampingOptions, fit_damping as run
-    from auvmodel.pipeline.report import damping_report
+    from auvmodel.pipeline.core import spec as specs
+    from auvmodel.pipeline.damping.convergence import criteria_from_options
+    from auvmodel.pipeline.stages.fit_damping import FitDampingOptions, fit_damping as run
+    from auvmodel.pipeline.damping.report import damping_report
 
     opts = FitDampingOptions(
         dof=dof, source=source, format=format_, units=parse_units(units), column=column,
@@ -80,7 +80,7 @@ def fit_damping(files, dof, source, format_, units, column, x_kind, model, veloc
     spec, results = run(list(files), opts, existing, command_line(), spec_rho, ref, vehicle)
     text = specs.dump(spec)
     if plot:
-        from auvmodel.pipeline.plot import plot_damping
+        from auvmodel.pipeline.damping.plot import plot_damping
         plot_damping(spec, plot, sorted({r.dof for r in results}))
     write_output(text, out)
     if not quiet:

@@ -27,8 +27,8 @@ def history(file, column, format_, units, window, flat_tol, drift_tol, abs_tol, 
     """Converged value of a monitor history (YAML on stdout; exit 1 if not converged)."""
     import yaml
 
-    from auvmodel.pipeline.convergence import Criteria
-    from auvmodel.pipeline.history import history_values
+    from auvmodel.pipeline.damping.convergence import Criteria
+    from auvmodel.pipeline.stages.history import history_values
 
     values = history_values(file, column, format_, parse_units(units),
                             Criteria(window, flat_tol / 100, drift_tol / 100, abs_tol, scale),

@@ -26,9 +26,9 @@ from .common import DOF_CHOICE, guarded, parse_added_mass, write_output
 @guarded
 def linearize(spec_path, nu0, eta0, uncertain, added_mass, fmt, out, matlab):
     """Linear 6-DOF state space about an operating point, with its uncertainty corners."""
-    from auvmodel.pipeline import spec as specs
-    from auvmodel.pipeline.linear_export import linear_model_document, matlab_script
-    from auvmodel.pipeline.plant import vehicle_from_spec
+    from auvmodel.pipeline.core import spec as specs
+    from auvmodel.pipeline.control.linear_models import linear_model_document, matlab_script
+    from auvmodel.pipeline.vehicle.plant import vehicle_from_spec
 
     v = vehicle_from_spec(specs.load(spec_path), parse_added_mass(added_mass))
     doc = linear_model_document(v, nu0 or None, eta0 or None, list(uncertain) or None)

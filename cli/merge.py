@@ -17,9 +17,9 @@ from .common import DOF_CHOICE, command_line, guarded, parse_weights, write_outp
 @guarded
 def merge(spec_path, dof, weights, out, quiet):
     """Re-merge the damping sources of SPEC (nominal = weighted mean, margins = spread)."""
-    from auvmodel.pipeline import spec as specs
-    from auvmodel.pipeline.damping import merge_spec
-    from auvmodel.pipeline.report import damping_report
+    from auvmodel.pipeline.core import spec as specs
+    from auvmodel.pipeline.stages.fit_damping import merge_spec
+    from auvmodel.pipeline.damping.report import damping_report
 
     spec = merge_spec(specs.load(spec_path), list(dof) or None, parse_weights(weights),
                       command_line())

@@ -31,8 +31,8 @@ from .common import command_line, guarded, write_output
 def rigid_body(spec_path, mass, cg, inertia, products, products_sign, about, volume, cb, rho,
                gravity, out):
     """Write the spec's rigid-body block: M_RB about the reference point, W and B."""
-    from auvmodel.pipeline import spec as specs
-    from auvmodel.pipeline.rigid import put_rigid_body
+    from auvmodel.pipeline.core import spec as specs
+    from auvmodel.pipeline.stages.rigid_body import put_rigid_body
 
     spec = specs.load(spec_path) if spec_path else (
         specs.read_spec_for_update(out) if out else None)

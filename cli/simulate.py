@@ -42,12 +42,12 @@ def simulate(spec_paths, thrust, schedule, duration, dt, compare, mission, curre
     Without --mission: one SPEC under constant (--thrust) or scheduled thrust.  With
     --mission: every SPEC through the same waypoints; cross-track error, time, energy.
     """
-    from auvmodel.pipeline import spec as specs
-    from auvmodel.pipeline.plant import vehicle_from_spec
+    from auvmodel.pipeline.core import spec as specs
+    from auvmodel.pipeline.vehicle.plant import vehicle_from_spec
 
     extra = parse_added_mass(added_mass)
     if mission:
-        from auvmodel.pipeline.mission import MissionOptions, plot_mission, run_mission
+        from auvmodel.pipeline.simulation.mission import MissionOptions, plot_mission, run_mission
         vehicles = {p: vehicle_from_spec(specs.load(p), extra) for p in spec_paths}
         result = run_mission(vehicles, mission, current=tuple(current),
                              options=MissionOptions(lookahead=lookahead,
@@ -66,7 +66,7 @@ def simulate(spec_paths, thrust, schedule, duration, dt, compare, mission, curre
         raise click.UsageError("give one SPEC (several only with --mission)")
     if duration is None:
         raise click.UsageError("--duration is required without --mission")
-    from auvmodel.pipeline.simulation_run import run_simulation
+    from auvmodel.pipeline.stages.simulate import run_simulation
     v = vehicle_from_spec(specs.load(spec_paths[0]), extra)
     thrusts = parse_pairs(thrust, "--thrust", "DOF=TAU", DOFS)
     write_output(run_simulation(v, thrusts, schedule, duration, dt, compare, plot), out)

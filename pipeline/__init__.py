@@ -1,1 +1,16 @@
-"""Models from records: fits, merges, checks, the vehicle spec.  Never parses argv or prints."""
+"""Models from records: fits, merges, checks, the vehicle spec.  Never parses argv or prints.
+
+The capability packages are stacked in layers; a module imports from its own package or a
+lower layer, never sideways or up (``tests/test_layers.py`` holds the rule)::
+
+    build        manifest, gates, build, batch                        (layer 6)
+    stages       one module per command: the only code writing spec blocks (layer 5)
+    control · simulation · exports     what a control engineer takes away (layer 4)
+    experiments · cfd                  studies built on the layers below  (layer 3)
+    damping · added_mass (bem/)        physics from records               (layer 2)
+    vehicle      kinematics, rigid body, matrix checks, the 6-DOF plant    (layer 1)
+    core         spec I/O, typed blocks, ownership, provenance, diff, atomic writes (layer 0)
+
+Below all of them, ``auvmodel.parsers`` turns bytes into typed SI records; above them,
+``auvmodel.cli`` turns argv into one pipeline call and an exit code.
+"""

@@ -44,8 +44,9 @@ def decoupled_spec(second_source: bool = True) -> dict:
     the merged nominal carries intervals)."""
     import numpy as np
 
-    from auvmodel.pipeline import spec as specs
-    from auvmodel.pipeline.rigid import put_rigid_body
+    from auvmodel.pipeline.core import spec as specs
+    from auvmodel.pipeline.stages import damping_merge
+    from auvmodel.pipeline.stages.rigid_body import put_rigid_body
     spec = specs.new_spec("test", rho=1000.0, g=9.81)
     for dof, lin, quad in (("surge", 2.0, 25.0), ("sway", 3.0, 48.0), ("heave", 1.0, 80.0),
                            ("roll", 0.1, 0.5), ("pitch", 0.1, 0.5), ("yaw", 0.021, 0.2496)):
@@ -57,7 +58,7 @@ def decoupled_spec(second_source: bool = True) -> dict:
                               "speed_range": [0.0, 1.0],
                               "ci95": {"linear": None, "quadratic": None}},
                 "rho": None}, "fit-damping")
-        specs.remerge(spec, dof)
+        damping_merge.remerge(spec, dof)
     put_rigid_body(spec, "test", mass=15.5, r_g=(0, 0, 0), moments=(0.28, 0.34, 0.3578),
                    volume=15.5 / 1000.0, r_b=(0, 0, 0))
     spec["added_mass"] = {"matrix": np.diag([12.0, 20.3, 67.1, 0.385, 0.791, 0.138]).tolist()}

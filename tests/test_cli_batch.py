@@ -50,7 +50,7 @@ def test_diff_passes_within_and_fails_beyond_the_tolerance(tmp_path):
     spec["damping"]["surge"]["nominal"]["quadratic"] *= 1 + 1e-6
     spec["provenance"]["commands"].append("edited")            # ignored by diff
     b = tmp_path / "b.yaml"
-    from auvmodel.pipeline import spec as specs
+    from auvmodel.pipeline.core import spec as specs
     b.write_text(specs.dump(spec))
     assert CliRunner().invoke(cli, ["diff", str(a), str(b), "--rtol", "1e-5"]).exit_code == 0
     drift = CliRunner().invoke(cli, ["diff", str(a), str(b)])

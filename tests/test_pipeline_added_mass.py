@@ -8,9 +8,9 @@ from click.testing import CliRunner
 
 from auvmodel.cli.main import cli
 from auvmodel.parsers.errors import ConventionError
-from auvmodel.pipeline import matrix_checks as mc
-from auvmodel.pipeline.added_mass import AddedMassOptions, source_from_file
-from auvmodel.pipeline.rigid_body import added_coriolis
+from auvmodel.pipeline.vehicle import matrix_checks as mc
+from auvmodel.pipeline.added_mass.sources import AddedMassOptions, source_from_file
+from auvmodel.pipeline.vehicle.rigid_body import added_coriolis
 
 from conftest import FIXTURES
 

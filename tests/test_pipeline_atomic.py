@@ -4,7 +4,7 @@ import stat
 
 import pytest
 
-from auvmodel.pipeline.atomic import write_atomic
+from auvmodel.pipeline.core.atomic import write_atomic
 
 
 def test_text_is_written_exactly_and_no_temporary_is_left(tmp_path):

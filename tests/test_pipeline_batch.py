@@ -8,9 +8,9 @@ import xml.etree.ElementTree as ET
 import pytest
 
 from auvmodel.parsers.errors import AuvModelError, ParseError
-from auvmodel.pipeline.batch import Job, run_batch, run_job, strip_paths
+from auvmodel.pipeline.build.batch import Job, run_batch, run_job, strip_paths
 
-DEMO = "auvmodel.pipeline.batch:demo_job"
+DEMO = "auvmodel.pipeline.build.batch:demo_job"
 
 
 def _jobs(n=50, broken=(17,), gate_failed=(), crashed=()):
@@ -107,7 +107,7 @@ def test_gate_failures_are_reported_separately_and_exit_3():
 
 def test_all_ok_exits_0_and_bad_function_names_are_failures():
     assert run_batch(_jobs(3, broken=())).exit_code == 0
-    result = run_batch([Job("nocolon", "auvmodel.pipeline.batch.demo_job", {"n": 1}),
+    result = run_batch([Job("nocolon", "auvmodel.pipeline.build.batch.demo_job", {"n": 1}),
                         Job("nomodule", "auvmodel.no_such_module:f", {}),
                         Job("badargs", DEMO, {"m": 1})])
     kinds = [r.error["kind"] for r in result.results]
@@ -135,8 +135,8 @@ def test_strip_paths():
 def test_dask_local_cluster_gives_the_same_results():
     distributed = pytest.importorskip("dask.distributed",
                                       reason="the dist extra (dask.distributed) is not installed")
-    from auvmodel.pipeline.batch import Job, run_batch
-    jobs = [Job(f"d{k}", "auvmodel.pipeline.batch:demo_job", {"n": k, "fail": k == 3})
+    from auvmodel.pipeline.build.batch import Job, run_batch
+    jobs = [Job(f"d{k}", "auvmodel.pipeline.build.batch:demo_job", {"n": k, "fail": k == 3})
             for k in range(8)]
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
                                   dashboard_address=None) as cluster:

@@ -8,9 +8,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from auvmodel.pipeline.mesh_checks import (MeshError, SolverMesh, check, mirror_planes,
+from auvmodel.pipeline.added_mass.mesh_checks import (MeshError, SolverMesh, check, mirror_planes,
                                            open_edges, rotation_order, signed_volume)
-from auvmodel.pipeline.mesh_shapes import box, lamb_spheroid, sphere, spheroid
+from auvmodel.pipeline.added_mass.mesh_shapes import box, lamb_spheroid, sphere, spheroid
 
 SPHERE = 2.0 / 3.0 * np.pi          # 2/3 π ρ r³ for r = 1 m, ρ = 1 kg/m³ (seed 002 Table 2)
 
@@ -52,7 +52,7 @@ def test_symmetry_detection():
 @pytest.mark.parametrize("n,tol", [((24, 40), 0.005)])
 def test_sphere_within_half_a_percent(n, tol):
     needs_capytaine()
-    from auvmodel.pipeline.bem import solve
+    from auvmodel.pipeline.added_mass.bem.solver import solve
     mesh = sphere(1.0, *n)                                   # about 1000 panels, poles on x
     r = solve(mesh, 1.0, symmetry="none")
     diag = np.diag(r.added_mass)
@@ -64,7 +64,7 @@ def test_sphere_within_half_a_percent(n, tol):
 
 def test_sphere_convergence_table():
     needs_capytaine()
-    from auvmodel.pipeline.bem import solve
+    from auvmodel.pipeline.added_mass.bem.solver import solve
     errors = []
     for n_axial, n_around in ((16, 16), (24, 24), (32, 32), (48, 48)):
         r = solve(sphere(1.0, n_axial, n_around), 1.0)     # symmetry detected
@@ -76,7 +76,7 @@ def test_sphere_convergence_table():
 
 def test_spheroid_against_lamb_and_symmetry_paths_agree():
     needs_capytaine()
-    from auvmodel.pipeline.bem import solve
+    from auvmodel.pipeline.added_mass.bem.solver import solve
     mesh = spheroid(2.0, 0.5, 48, 48, axis=(0.3, 0.0))
     centre = (0.0, 0.3, 0.0)
     plain = solve(mesh, 1.0, centre, symmetry="none")
@@ -93,7 +93,7 @@ def test_spheroid_against_lamb_and_symmetry_paths_agree():
 
 def test_box_two_planes_match_the_plain_solve():
     needs_capytaine()
-    from auvmodel.pipeline.bem import solve
+    from auvmodel.pipeline.added_mass.bem.solver import solve
     mesh = box((0.525, 0.406, 0.395), (12, 10, 10))
     plain = solve(mesh, 1025.0, symmetry="none")
     fast = solve(mesh, 1025.0)
@@ -105,7 +105,7 @@ def test_box_two_planes_match_the_plain_solve():
 def test_rho_is_required():
     needs_capytaine()
     from auvmodel.parsers.errors import AuvModelError
-    from auvmodel.pipeline.bem import solve
+    from auvmodel.pipeline.added_mass.bem.solver import solve
     with pytest.raises(AuvModelError, match="density"):
         solve(sphere(1.0, 8, 8), None)
 
@@ -150,15 +150,15 @@ def test_mesh_command_end_to_end(tmp_path):
 
 def test_declared_half_mesh(tmp_path):
     needs_capytaine()
-    from auvmodel.pipeline.added_mass import AddedMassOptions
-    from auvmodel.pipeline.added_mass_mesh import source_from_mesh
+    from auvmodel.pipeline.added_mass.sources import AddedMassOptions
+    from auvmodel.pipeline.added_mass.mesh_source import source_from_mesh
     full = box((0.5, 0.4, 0.3), (10, 8, 6))
     centres = full.vertices[full.faces].mean(axis=1)
     half = SolverMesh(full.vertices, full.faces[centres[:, 1] > 0])
     gdf = _write_gdf(tmp_path / "half.gdf", half, isy=1)
     s = source_from_mesh(str(gdf), AddedMassOptions(rho=1000.0), None)
     assert s.block["symmetry"] == "xOz"
-    from auvmodel.pipeline.bem import solve
+    from auvmodel.pipeline.added_mass.bem.solver import solve
     plain = solve(full, 1000.0, symmetry="none")
     ref = np.diag(plain.added_mass)
     t = np.diag([1.0, -1, -1, 1, -1, -1])

@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 from auvmodel.parsers.errors import AuvModelError
-from auvmodel.pipeline.bem_surface import depth_study, solve_near_surface
-from auvmodel.pipeline.mesh_shapes import sphere
+from auvmodel.pipeline.added_mass.bem.surface import depth_study, solve_near_surface
+from auvmodel.pipeline.added_mass.mesh_shapes import sphere
 
 R, H = 1.0, 2.0
 PARALLEL = 3.0 / 16.0 * (R / H) ** 3        # surge, sway
@@ -130,7 +130,7 @@ def test_depth_commands(tmp_path):
     import yaml
     from click.testing import CliRunner
     from auvmodel.cli.main import cli
-    from auvmodel.pipeline.mesh_shapes import sphere
+    from auvmodel.pipeline.added_mass.mesh_shapes import sphere
     mesh = sphere(1.0, 16, 16)
     rows = ["sphere", "1.0 9.80665", "0 0", str(len(mesh.faces))]
     for face in mesh.faces:

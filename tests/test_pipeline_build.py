@@ -7,7 +7,7 @@ from click.testing import CliRunner
 
 from auvmodel.cli.main import cli
 from auvmodel.parsers.errors import ParseError
-from auvmodel.pipeline.manifest import read_manifest
+from auvmodel.pipeline.build.manifest import read_manifest
 
 from conftest import CISCREA
 
@@ -93,7 +93,7 @@ def test_gate_failure_exits_3_and_manifest_errors_name_the_line(tmp_path):
 
 
 def test_operating_range_gate():
-    from auvmodel.pipeline.build import evaluate_gates
+    from auvmodel.pipeline.build.build import evaluate_gates
     spec = {"damping": {"surge": {"margin": {"speed_range": [0.0, 0.5]}}}}
     ok, bad = evaluate_gates(spec, {"operating_range": {"surge": [-0.4, 0.5]}})[0], \
         evaluate_gates(spec, {"operating_range": {"surge": [0.0, 1.0]}})[0]

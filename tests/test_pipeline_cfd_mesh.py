@@ -7,7 +7,7 @@ import warnings
 import pytest
 
 from auvmodel.parsers.errors import AuvModelError, FitError, FitWarning, ParseError, UnitError
-from auvmodel.pipeline.cfd_mesh import celik, mesh_study
+from auvmodel.pipeline.cfd.mesh_study import celik, mesh_study
 
 from conftest import FIXTURES
 

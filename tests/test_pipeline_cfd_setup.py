@@ -5,7 +5,7 @@ import warnings
 import pytest
 
 from auvmodel.parsers.errors import AuvModelError
-from auvmodel.pipeline import cfd_setup as cs
+from auvmodel.pipeline.cfd import setup as cs
 
 
 def _quiet(*args, **kw):

@@ -6,7 +6,7 @@ import warnings
 import pytest
 
 from auvmodel.parsers.errors import FitError, FitWarning, ParseError
-from auvmodel.pipeline.cfd_validate import rounding_allowance, validate
+from auvmodel.pipeline.cfd.validate import rounding_allowance, validate
 
 from conftest import FIXTURES
 

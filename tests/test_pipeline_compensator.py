@@ -7,7 +7,7 @@ import yaml
 from click.testing import CliRunner
 
 from auvmodel.cli.main import cli
-from auvmodel.pipeline.compensator import (Coeffs, CompensatorError, compensation_torque,
+from auvmodel.pipeline.control.compensator import (Coeffs, CompensatorError, compensation_torque,
                                            design)
 
 NOMINAL = Coeffs(0.021, 0.2496)       # D_L, D_N (Table 10)

@@ -8,9 +8,9 @@ import pytest
 
 from auvmodel.parsers import registry
 from auvmodel.parsers.errors import ConvergenceError, FitError, FitWarning, UnitError
-from auvmodel.pipeline.convergence import (Criteria, periodic_value, residuals_status,
+from auvmodel.pipeline.damping.convergence import (Criteria, periodic_value, residuals_status,
                                            steady_value, window_value)
-from auvmodel.pipeline.sweep import run_value, sweep_from_file
+from auvmodel.pipeline.damping.sweep import run_value, sweep_from_file
 
 from conftest import BAD, CISCREA
 
@@ -143,7 +143,7 @@ def test_fluent_runs_need_their_units(tmp_path):
 
 
 def test_sweep_file_criteria_apply_unless_the_command_line_says_otherwise(tmp_path):
-    from auvmodel.pipeline.convergence import criteria_from_options
+    from auvmodel.pipeline.damping.convergence import criteria_from_options
     assert criteria_from_options() is None
     c = criteria_from_options(flat_tol_percent=1.0)
     assert (c.window, c.rel_range, c.rel_drift) == (100, 0.01, 0.001)

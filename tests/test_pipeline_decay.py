@@ -1,4 +1,4 @@
-"""Free-decay analysis (pipeline/decay.py, decay_fit.py): synthetic ground truth, the
+"""Free-decay analysis (pipeline/experiments/decay.py, decay_fit.py): synthetic ground truth, the
 fixtures of fixtures/decay/, seed 002 Tables 8 and 9, bad inputs."""
 from __future__ import annotations
 
@@ -18,8 +18,8 @@ from auvmodel.parsers import registry
 from auvmodel.parsers.decay_setup import DecayModel, DecayScale, DecaySetup, Rod, Tank
 from auvmodel.parsers.errors import AuvModelError, FitError
 from auvmodel.parsers.tracks import Track
-from auvmodel.pipeline import decay
-from auvmodel.pipeline.decay_fit import RunValues, summarize_runs
+from auvmodel.pipeline.experiments import decay
+from auvmodel.pipeline.experiments.decay_fit import RunValues, summarize_runs
 
 DECAY = Path(__file__).resolve().parent.parent / "fixtures" / "decay"
 G = decay.G_STANDARD

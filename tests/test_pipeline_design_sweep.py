@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from auvmodel.parsers.errors import AuvModelError, FitError, FitWarning
-from auvmodel.pipeline.design_sweep import design_sweep, fit_polynomial
+from auvmodel.pipeline.cfd.design_sweep import design_sweep, fit_polynomial
 
 FIX = Path(__file__).resolve().parent.parent / "fixtures" / "seed001_sweeps"
 T11 = FIX / "table11_parameter1.csv"

@@ -12,11 +12,11 @@ import scipy.io
 import yaml
 
 from auvmodel.parsers.errors import AuvModelError, AuvModelWarning
-from auvmodel.pipeline.exports import (DirectionWarning, ExportError, ExportReport,
+from auvmodel.pipeline.exports.common import (DirectionWarning, ExportError, ExportReport,
                                        ExportWarning, T_FLU, export)
-from auvmodel.pipeline.export_gz import FLUID_KEYS, export_gz
-from auvmodel.pipeline.export_mss import export_mss
-from auvmodel.pipeline.export_uuv import export_uuv
+from auvmodel.pipeline.exports.gz_sim import FLUID_KEYS, export_gz
+from auvmodel.pipeline.exports.mss import export_mss
+from auvmodel.pipeline.exports.uuv import export_uuv
 
 # CISCREA M_A from the WAMIT fixture (Fossen axes): asymmetric by a few %, positive definite
 MA_PD = [[11.9616, -0.0908, -0.1048, 0.0389, 0.3074, 0.0120],

@@ -9,8 +9,8 @@ import pytest
 from auvmodel.parsers import registry
 from auvmodel.parsers.errors import FitError, FitWarning
 from auvmodel.parsers.records import CfdConventions
-from auvmodel.pipeline.fit import fit_direction, fit_sweep
-from auvmodel.pipeline.sweep import DragSweep, sweep_from_file, sweep_from_table
+from auvmodel.pipeline.damping.fit import fit_direction, fit_sweep
+from auvmodel.pipeline.damping.sweep import DragSweep, sweep_from_file, sweep_from_table
 
 from conftest import CISCREA
 

@@ -10,10 +10,10 @@ import yaml
 from click.testing import CliRunner
 
 from auvmodel.cli.main import cli
-from auvmodel.pipeline import spec as specs
-from auvmodel.pipeline.linear_export import (linear_model_document, matlab_script, to_control)
-from auvmodel.pipeline.plant import corner_models, linearise, vehicle_from_spec
-from auvmodel.pipeline.simulate import simulate, steady_speed
+from auvmodel.pipeline.core import spec as specs
+from auvmodel.pipeline.control.linear_models import (linear_model_document, matlab_script, to_control)
+from auvmodel.pipeline.vehicle.plant import corner_models, linearise, vehicle_from_spec
+from auvmodel.pipeline.simulation.simulate import simulate, steady_speed
 
 from conftest import ROOT, decoupled_spec
 
@@ -55,7 +55,7 @@ def test_linearisation_time_constant(vehicle):
 
 def test_compensated_vehicle_behaves_like_its_linear_plant(vehicle):
     spec = decoupled_spec()
-    from auvmodel.pipeline.compensate import compensate
+    from auvmodel.pipeline.stages.compensate import compensate
     spec, comp = compensate(spec, "yaw", (-4, 4), 1.2, None, None, "cfd", None, None, 0.0,
                             False, "t")
     with warnings.catch_warnings():
@@ -81,7 +81,7 @@ def test_poles_match_python_control_and_corners(vehicle):
     np.testing.assert_allclose(ours, theirs, atol=1e-9)
     doc = linear_model_document(vehicle)
     assert len(doc["corners"]) == 64 and doc["plants"]["surge"]["inertia"] == pytest.approx(27.5)
-    from auvmodel.pipeline.linear_export import control_models
+    from auvmodel.pipeline.control.linear_models import control_models
     nom, corner_sys = control_models(vehicle, dofs=["yaw"])
     assert len(corner_sys) == 2 and all(s.nstates == 12 for _, s in corner_sys)
 

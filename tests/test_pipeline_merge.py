@@ -4,7 +4,7 @@ from __future__ import annotations
 import pytest
 
 from auvmodel.parsers.errors import ConventionError
-from auvmodel.pipeline.merge import SourceSummary, merge_sources
+from auvmodel.pipeline.damping.merge import SourceSummary, merge_sources
 
 EXPERIMENT = SourceSummary("pool", 10.75, 21.4, speed_range=(0.0, 0.5))
 CFX = SourceSummary("cfx", 0.0089, 28.6, speed_range=(0.0, 0.5))

@@ -11,11 +11,11 @@ import pytest
 import yaml
 
 from auvmodel.parsers.errors import AuvModelError
-from auvmodel.pipeline import spec as specs
-from auvmodel.pipeline.mission import (MissionError, MissionOptions, plot_mission,
+from auvmodel.pipeline.core import spec as specs
+from auvmodel.pipeline.simulation.mission import (MissionError, MissionOptions, plot_mission,
                                        read_waypoints, run_mission)
-from auvmodel.pipeline.plant import vehicle_from_spec
-from auvmodel.pipeline.simulate import steady_speed
+from auvmodel.pipeline.vehicle.plant import vehicle_from_spec
+from auvmodel.pipeline.simulation.simulate import steady_speed
 
 from conftest import ROOT, decoupled_spec
 

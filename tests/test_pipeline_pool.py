@@ -13,9 +13,9 @@ from click.testing import CliRunner
 from auvmodel.cli.main import cli
 from auvmodel.parsers import registry
 from auvmodel.parsers.errors import FitError
-from auvmodel.pipeline.fit import fit_direction
-from auvmodel.pipeline.pool import fit_runs, pool_runs
-from auvmodel.pipeline.pool_transient import correct, speed_from_rest
+from auvmodel.pipeline.damping.fit import fit_direction
+from auvmodel.pipeline.experiments.pool import fit_runs, pool_runs
+from auvmodel.pipeline.experiments.pool_transient import correct, speed_from_rest
 
 from conftest import FIXTURES
 
@@ -32,8 +32,8 @@ def write_log(tmp_path, fps=15, distance=3.0, runup=None, transient=False, both=
               name="log.csv"):
     """Runs whose frame times come from the steady speed (or from rest, with a run-up)."""
     from auvmodel.parsers.timing import TimingRun
-    from auvmodel.pipeline.pool import PoolRun
-    from auvmodel.pipeline.pool_transient import predicted_elapsed
+    from auvmodel.pipeline.experiments.pool import PoolRun
+    from auvmodel.pipeline.experiments.pool_transient import predicted_elapsed
     rows = ["run,dof,direction,thrust,fps,frame_start,frame_end,distance,runup"]
     k = 0
     for direction in ((1, -1) if both else (1,)):

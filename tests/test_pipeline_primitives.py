@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from auvmodel.parsers.errors import AssumptionWarning, AuvModelError
-from auvmodel.pipeline import primitives as pr
-from auvmodel.pipeline.mesh_shapes import lamb_spheroid
+from auvmodel.pipeline.added_mass import primitives as pr
+from auvmodel.pipeline.added_mass.mesh_shapes import lamb_spheroid
 
 FIX = Path(__file__).resolve().parent.parent / "fixtures" / "primitives"
 

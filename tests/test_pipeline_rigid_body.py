@@ -8,8 +8,8 @@ from click.testing import CliRunner
 from hypothesis import given, settings, strategies as st
 
 from auvmodel.cli.main import cli
-from auvmodel.pipeline.kinematics import euler_rates, jacobian, rotation, skew
-from auvmodel.pipeline.rigid_body import (RigidBody, about_reference, added_coriolis, coriolis,
+from auvmodel.pipeline.vehicle.kinematics import euler_rates, jacobian, rotation, skew
+from auvmodel.pipeline.vehicle.rigid_body import (RigidBody, about_reference, added_coriolis, coriolis,
                                           inertia_tensor, mass_matrix, ned_model, restoring,
                                           transform_h)
 

@@ -8,8 +8,9 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from auvmodel.parsers.errors import ConventionError, ParseError, SpecError
-from auvmodel.pipeline import spec as specs
-from auvmodel.pipeline.damping import FitDampingOptions, fit_damping, merge_spec
+from auvmodel.pipeline.core import spec as specs
+from auvmodel.pipeline.stages import damping_merge
+from auvmodel.pipeline.stages.fit_damping import FitDampingOptions, fit_damping, merge_spec
 
 from conftest import CISCREA, ROOT
 
@@ -145,5 +146,5 @@ def test_load_dump_property(dofs, rho):
                               "speed_range": [0.0, 1.0], "ci95": {"linear": None,
                                                                    "quadratic": None}},
                 "rho": None}, "fit-damping")
-        specs.remerge(spec, dof)
+        damping_merge.remerge(spec, dof)
     assert specs.loads(specs.dump(spec)) == specs.plain(spec)

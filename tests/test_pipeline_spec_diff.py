@@ -4,8 +4,8 @@ from __future__ import annotations
 import copy
 import math
 
-from auvmodel.pipeline import spec as specs
-from auvmodel.pipeline.spec_diff import IGNORED_KEYS, diff_specs
+from auvmodel.pipeline.core import spec as specs
+from auvmodel.pipeline.core.diff import IGNORED_KEYS, diff_specs
 
 
 def _spec() -> dict:

@@ -23,8 +23,8 @@ COMMAND = "auvmodel fit-damping (golden)"
 
 
 def render(files: list[str], options: dict) -> str:
-    from auvmodel.pipeline import spec as specs
-    from auvmodel.pipeline.damping import FitDampingOptions, fit_damping
+    from auvmodel.pipeline.core import spec as specs
+    from auvmodel.pipeline.stages.fit_damping import FitDampingOptions, fit_damping
     old = os.getcwd()
     os.chdir(ROOT)
     try:
@@ -40,8 +40,8 @@ def render(files: list[str], options: dict) -> str:
 def render_matlab() -> str:
     sys.path.insert(0, str(ROOT / "tests"))
     from conftest import decoupled_spec               # the tests' own vehicle
-    from auvmodel.pipeline.linear_export import matlab_script
-    from auvmodel.pipeline.plant import vehicle_from_spec
+    from auvmodel.pipeline.control.linear_models import matlab_script
+    from auvmodel.pipeline.vehicle.plant import vehicle_from_spec
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         return matlab_script(vehicle_from_spec(decoupled_spec()), dofs=["surge", "yaw"])

@@ -17,7 +17,7 @@ def gdf(path: Path, vertices, faces, title: str) -> None:
 
 
 def main() -> int:
-    from auvmodel.pipeline.mesh_shapes import sphere
+    from auvmodel.pipeline.added_mass.mesh_shapes import sphere
     bad = ROOT / "fixtures" / "bad"
     bad.mkdir(parents=True, exist_ok=True)
     s = sphere(0.5, 8, 12)

@@ -1,0 +1,1 @@
+"""Added mass: panel-code and MCC matrices, primitives, meshes and their checks."""

@@ -1,0 +1,1 @@
+"""The embedded BEM solver (capytaine, extra ``bem``): deep and near-surface solves."""

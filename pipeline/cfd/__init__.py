@@ -1,0 +1,1 @@
+"""CFD study tools: set-up numbers, mesh studies, validation, PMM runs, design sweeps."""

@@ -1,0 +1,1 @@
+"""What a controller is designed against: the compensator and the linear models."""

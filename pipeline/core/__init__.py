@@ -1,0 +1,1 @@
+"""Spec I/O, typed blocks, the ownership rule, provenance, diff and atomic writes."""

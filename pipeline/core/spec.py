@@ -1,0 +1,258 @@
+"""The YAML vehicle spec: schema, load, dump, and the ownership rule for updates.
+
+The spec is a plain mapping tree (so that ``load(dump(spec)) == spec`` is exact) with one
+frame, one fluid and SI units for the whole file.  Damping is stored as positive D-matrix
+entries, τ_damp = −(D_L + D_Q|ν|)ν, under ``linear`` and ``quadratic`` per DOF; the SNAME
+derivatives are their negatives (X_u = −linear, X_u|u| = −quadratic for surge, Y_v, Z_w, K_p,
+M_q, N_r likewise), as the header comment of every written file says.
+
+Ownership: every source block names its ``owner`` (the command that wrote it).  A command
+replaces only the blocks it owns; a DOF's nominal and margins are re-merged whenever one of
+its sources changes.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from auvmodel.parsers.errors import ParseError, SpecError
+from auvmodel.parsers.records import DOFS, ROTATIONAL
+from auvmodel.parsers.yamlfile import Located, load as load_located
+
+
+SCHEMA_VERSION = 1
+TOOL_NAME = "auvmodel"
+
+HEADER = """\
+# auvmodel vehicle spec, schema 1.
+# Frame: Fossen body axes (x forward, y starboard, z down) at frame.reference_point; SI units
+#   (m, s, kg, N, rad).  Positive direction of a DOF = +x/+y/+z or right-handed rotation.
+# Damping: positive D-matrix entries, tau_damp = -(D_L + D_Q|nu|) nu, per DOF:
+#   linear [N s/m | N m s/rad], quadratic [N s^2/m^2 | N m s^2/rad^2].
+#   SNAME derivatives are their negatives: X_u = -surge.linear, X_u|u| = -surge.quadratic;
+#   Y_v, Y_v|v| (sway); Z_w, Z_w|w| (heave); K_p, K_p|p| (roll); M_q, M_q|q| (pitch);
+#   N_r, N_r|r| (yaw).
+# Margins: interval spanned by the sources; percent = max |source - nominal| / nominal.
+"""
+
+CONVENTIONS = {
+    "frame": "Fossen body axes (x forward, y starboard, z down)",
+    "damping": "tau = -(D_L + D_Q|nu|) nu; positive D entries",
+    "units": "SI (m, s, kg, N, rad)",
+}
+UNITS = {
+    "translational": {"linear": "N s/m", "quadratic": "N s^2/m^2"},
+    "rotational": {"linear": "N m s/rad", "quadratic": "N m s^2/rad^2"},
+}
+
+
+def new_spec(vehicle: str | None = None, rho: float | None = None, g: float | None = None,
+             reference_point: dict | None = None) -> dict:
+    """An empty spec.  ``reference_point``: {name, position [m], assumed, note}."""
+    return {
+        "auvmodel_spec": SCHEMA_VERSION,
+        "vehicle": vehicle,
+        "conventions": dict(CONVENTIONS),
+        "frame": {"reference_point": reference_point or {
+            "name": "origin", "position": [0.0, 0.0, 0.0], "assumed": True,
+            "note": "no reference point given: the inputs' origin"}},
+        "fluid": {"rho": rho, "g": g},
+        "damping": {},
+        "provenance": {"assumptions": [], "commands": []},
+        "tool": {"name": TOOL_NAME, "version": tool_version()},
+    }
+
+
+def tool_version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+    try:
+        return version("auvmodel")
+    except PackageNotFoundError:
+        return "unknown"
+
+
+# --- dump ----------------------------------------------------------------------------
+
+class _Dumper(yaml.SafeDumper):
+    pass
+
+
+def _is_scalar(v) -> bool:
+    return v is None or isinstance(v, (str, int, float, bool))
+
+
+def _is_short(v) -> bool:
+    """A value that reads well inside a flow collection: a number or a short word."""
+    return v is None or isinstance(v, (int, float, bool)) or (isinstance(v, str) and len(v) <= 24)
+
+
+def _repr_list(dumper, data):
+    flow = all(_is_short(v) for v in data)
+    return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=flow)
+
+
+def _repr_dict(dumper, data):
+    # small mappings of numbers (nominal, intervals, points) on one line; the rest as blocks
+    flow = {"speed", "force", "residual"} <= set(data) or (len(data) <= 6 and all(_is_short(v) or (isinstance(v, list) and len(v) <= 3
+                                                    and all(_is_short(x) for x in v))
+                                   for v in data.values())
+            and sum(len(str(k)) + len(str(v)) for k, v in data.items()) < 110)
+    return dumper.represent_mapping("tag:yaml.org,2002:map", data.items(), flow_style=flow)
+
+
+def _repr_float(dumper, data):
+    if math.isnan(data):
+        return dumper.represent_scalar("tag:yaml.org,2002:float", ".nan")
+    if math.isinf(data):
+        return dumper.represent_scalar("tag:yaml.org,2002:float",
+                                       ".inf" if data > 0 else "-.inf")
+    text = repr(float(data))
+    if "e" in text and "." not in text.split("e")[0]:
+        mant, exp = text.split("e")
+        text = f"{mant}.0e{exp}"         # YAML 1.1 needs a dot for a float with exponent
+    return dumper.represent_scalar("tag:yaml.org,2002:float", text)
+
+
+_Dumper.add_representer(list, _repr_list)
+_Dumper.add_representer(dict, _repr_dict)
+_Dumper.add_representer(float, _repr_float)
+
+
+def plain(obj: Any) -> Any:
+    """numpy scalars, tuples and arrays → plain Python types that YAML writes as such."""
+    if isinstance(obj, dict):
+        return {str(k): plain(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [plain(v) for v in obj]
+    if hasattr(obj, "tolist"):
+        return plain(obj.tolist())
+    if isinstance(obj, bool) or obj is None or isinstance(obj, str):
+        return obj
+    if isinstance(obj, int):
+        return int(obj)
+    if isinstance(obj, float):
+        return float(obj) + 0.0          # -0.0 → 0.0
+    raise TypeError(f"cannot write {type(obj).__name__} into a spec")
+
+
+def dump_plain(doc: dict) -> str:
+    """Any document in the spec's YAML style (flow rows for numbers), without the header."""
+    return yaml.dump(plain(doc), Dumper=_Dumper, sort_keys=False, allow_unicode=True, width=100)
+
+
+def dump(spec: dict) -> str:
+    return HEADER + dump_plain(spec)
+
+
+# --- load ----------------------------------------------------------------------------
+
+def loads(text: str, path: str = "<spec>") -> dict:
+    return _validated(load_located(path, text))
+
+
+def load(path: str | Path) -> dict:
+    return _validated(load_located(path))
+
+
+def _validated(doc: Located) -> dict:
+    data = doc.data
+    if not isinstance(data, dict) or "auvmodel_spec" not in data:
+        raise SpecError("not an auvmodel spec: 'auvmodel_spec' is missing", doc.path, 1,
+                        hint="write specs with auvmodel commands (-o SPEC)")
+    if data["auvmodel_spec"] != SCHEMA_VERSION:
+        raise doc.error(f"spec schema {data['auvmodel_spec']!r} is not supported (only "
+                        f"{SCHEMA_VERSION})", "auvmodel_spec", cls=SpecError)
+    for key in ("frame", "fluid", "damping", "provenance"):
+        if not isinstance(data.get(key), dict):
+            raise doc.error(f"'{key}' must be a mapping", key, cls=SpecError)
+    for key in ("rho", "g"):
+        v = data["fluid"].get(key)
+        if v is not None and (not isinstance(v, (int, float)) or isinstance(v, bool) or v <= 0):
+            raise doc.error(f"fluid.{key} must be a positive number or null", "fluid", key,
+                            cls=SpecError)
+    rp = data["frame"].get("reference_point")
+    if not isinstance(rp, dict) or not _vector3(rp.get("position")):
+        raise doc.error("frame.reference_point.position must be three numbers [m]", "frame",
+                        "reference_point", cls=SpecError)
+    for dof, block in data["damping"].items():
+        if dof not in DOFS:
+            raise doc.error(f"unknown DOF '{dof}' under damping", "damping", dof,
+                            hint=f"use one of {', '.join(DOFS)}", cls=SpecError)
+        if not isinstance(block, dict) or not isinstance(block.get("sources"), dict):
+            raise doc.error(f"damping.{dof} needs a 'sources' mapping", "damping", dof,
+                            cls=SpecError)
+        for name, src in block["sources"].items():
+            keys = ("damping", dof, "sources", name)
+            if not isinstance(src, dict) or "owner" not in src or "symmetric" not in src:
+                raise doc.error(f"source '{name}' needs 'owner' and 'symmetric'", *keys,
+                                cls=SpecError)
+            for term in ("linear", "quadratic"):
+                _number(doc, src["symmetric"].get(term), *keys, "symmetric", term)
+        nominal = block.get("nominal")
+        if nominal is not None:
+            for term in ("linear", "quadratic"):
+                _number(doc, nominal.get(term) if isinstance(nominal, dict) else None,
+                        "damping", dof, "nominal", term)
+    return data
+
+
+def _vector3(v) -> bool:
+    return (isinstance(v, list) and len(v) == 3
+            and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v))
+
+
+def _number(doc: Located, v, *keys):
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
+        raise doc.error(f"'{'.'.join(map(str, keys))}' must be a non-negative number, not "
+                        f"{v!r}", *keys, cls=SpecError)
+
+
+# --- updates -------------------------------------------------------------------------
+
+def put_damping_source(spec: dict, dof: str, name: str, block: dict, owner: str) -> None:
+    """Create or replace one source of a DOF; refuses a block another command owns."""
+    dofs = spec.setdefault("damping", {})
+    entry = dofs.setdefault(dof, {"nominal": None, "units": _units(dof), "margin": None,
+                                  "weights": {}, "sources": {}})
+    old = entry["sources"].get(name)
+    if old is not None and old.get("owner") != owner:
+        raise SpecError(f"damping source '{dof}/{name}' belongs to `auvmodel "
+                        f"{old.get('owner')}`, not `auvmodel {owner}`",
+                        hint="give this source another name with --source")
+    entry["sources"][name] = dict(block, owner=owner)
+    # keep DOFs in their canonical order whatever order commands add them
+    spec["damping"] = {d: dofs[d] for d in DOFS if d in dofs}
+
+
+def _units(dof: str) -> dict:
+    return dict(UNITS["rotational" if dof in ROTATIONAL else "translational"])
+
+
+def record_command(spec: dict, command: str, assumptions: list[str]) -> None:
+    prov = spec.setdefault("provenance", {"assumptions": [], "commands": []})
+    known = prov.setdefault("assumptions", [])
+    for a in assumptions:
+        if a not in known:
+            known.append(a)
+    prov.setdefault("commands", []).append(command)
+    spec["tool"] = {"name": TOOL_NAME, "version": tool_version()}
+
+
+def require_same_fluid(spec: dict, rho: float | None, what: str) -> None:
+    have = spec["fluid"].get("rho")
+    if rho is not None and have is not None and not math.isclose(rho, have, rel_tol=1e-12):
+        raise SpecError(f"{what} asks for rho = {rho:g} but the spec's fluid has rho = "
+                        f"{have:g} kg/m^3", hint="drop --spec-rho or start a new spec")
+
+
+def read_spec_for_update(path: str | Path) -> dict | None:
+    """The spec at ``path`` for an ``-o`` update, or ``None`` when it does not exist yet."""
+    p = Path(path)
+    if not p.exists():
+        return None
+    if p.is_dir():
+        raise ParseError("is a directory, not a spec file", p)
+    return load(p)

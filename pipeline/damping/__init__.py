@@ -1,0 +1,1 @@
+"""Damping from drag sweeps: converged values, fits, merges, the damping report and plot."""

@@ -1,0 +1,175 @@
+"""Damping fits: F = D_L·v + D_Q·v|v| by non-negative least squares through the origin.
+
+Model and statistics follow seed 000 Table 8, which reproduces exactly this way:
+
+* NNLS through the origin: a physically impossible negative term is pinned at zero and
+  reported as dropped (the CISCREA heave fit is such a case).
+* RMSE in the MATLAB curve-fitting convention, sqrt(SSE / (n − p)), with the zero-speed
+  point counted as an observation when the sweep has none, and p the number of
+  coefficients left in the model.
+* Standard errors and 95 % intervals from the real points only, with n − p degrees of
+  freedom (Student t); a dropped coefficient has no interval.
+
+Model selection (``model="auto"``): the model with the lowest RMSE (MATLAB convention,
+which already charges each extra coefficient one degree of freedom) among ``both``,
+``linear`` and ``quadratic``; a tie goes to the model with fewer coefficients.
+
+Both directions present (seed 000 yaw left/right, seed 001 Z+/Z−): one fit per direction on
+|v|, and a symmetric nominal = their mean, with half their difference carried as margin.
+"""
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from scipy import optimize, stats
+
+from auvmodel.parsers.errors import FitError, FitWarning
+
+from auvmodel.pipeline.damping.sweep import DragSweep
+
+Model = Literal["both", "linear", "quadratic", "auto"]
+TERMS = ("linear", "quadratic")
+_COLUMNS = {"both": (0, 1), "linear": (0,), "quadratic": (1,)}
+
+
+@dataclass(frozen=True)
+class Coefficient:
+    """One fitted coefficient (a positive D entry)."""
+    value: float
+    state: Literal["fitted", "dropped", "excluded"]
+    stderr: float | None = None
+    ci95: tuple[float, float] | None = None
+    unconstrained: float | None = None       # ordinary least squares, for a dropped term
+
+
+@dataclass(frozen=True, eq=False)
+class DirectionFit:
+    """The fit of one direction of motion (+1 forward/starboard/down, −1 the other way)."""
+    direction: int
+    model: str
+    linear: Coefficient
+    quadratic: Coefficient
+    rmse: float                # sqrt(SSE/(n - p)), zero-speed point counted
+    rms: float                 # sqrt(SSE/n_real)
+    n_points: int              # real points
+    n_observations: int        # with the zero-speed point
+    p: int
+    speeds: np.ndarray         # |v| of the real points
+    forces: np.ndarray         # |R| of the real points
+    residuals: np.ndarray      # |R| − model(|v|)
+    where: tuple[str, ...]
+    speed_range: tuple[float, float]
+
+    def coefficient(self, term: str) -> Coefficient:
+        return getattr(self, term)
+
+    def predict(self, speed) -> np.ndarray:
+        v = np.asarray(speed, float)
+        return self.linear.value * v + self.quadratic.value * v * np.abs(v)
+
+
+@dataclass(frozen=True, eq=False)
+class DampingFit:
+    """A source's damping for one DOF: its direction fits and their symmetric nominal."""
+    dof: str
+    source: str
+    directions: tuple[DirectionFit, ...]
+    linear: float
+    quadratic: float
+    half_difference: tuple[float, float]     # (linear, quadratic), 0 for one direction
+
+    @property
+    def speed_range(self) -> tuple[float, float]:
+        return (min(d.speed_range[0] for d in self.directions),
+                max(d.speed_range[1] for d in self.directions))
+
+
+def _fit_once(v, r, model: str):
+    a_full = np.column_stack([v, v * np.abs(v)])
+    cols = _COLUMNS[model]
+    a = a_full[:, cols]
+    coef, _ = optimize.nnls(a, r)
+    ols = np.linalg.lstsq(a, r, rcond=None)[0]
+    full = np.zeros(2)
+    full[list(cols)] = coef
+    resid = r - a_full @ full
+    return full, ols, cols, resid
+
+
+def fit_direction(v: np.ndarray, r: np.ndarray, direction: int, model: Model = "both",
+                  where: tuple[str, ...] = (), dof: str = "", source: str = "") -> DirectionFit:
+    """Fit one direction's points (``v`` and ``r`` of the same sign) on |v| and |R|."""
+    v, r = np.abs(np.asarray(v, float)), np.abs(np.asarray(r, float)) * np.sign(
+        np.asarray(r, float) * np.asarray(v, float) + (np.asarray(v) == 0))
+    if model == "auto":
+        with warnings.catch_warnings():          # only the chosen model's doubts are news
+            warnings.simplefilter("ignore", FitWarning)
+            fits = [fit_direction(v, r, direction, m, where, dof, source) for m in
+                    ("linear", "quadratic", "both")]
+        fits = [f for f in fits if np.isfinite(f.rmse)]
+        if not fits:
+            raise FitError(f"{dof}: too few points for any model")
+        best = min(fits, key=lambda f: (round(f.rmse, 12), f.p))
+        return fit_direction(v, r, direction, best.model, where, dof, source)
+    n_real = len(v)
+    n_obs = n_real + (0 if np.any(v == 0) else 1)
+    full, ols, cols, resid = _fit_once(v, r, model)
+    active = [c for c in cols if full[c] > 0]
+    p = len(active)
+    sse = float(resid @ resid)
+    rmse = float(np.sqrt(sse / (n_obs - p))) if n_obs > p else float("nan")
+    rms = float(np.sqrt(sse / n_real)) if n_real else float("nan")
+    cov = None
+    if p and n_real > p:
+        x = np.column_stack([v, v * np.abs(v)])[:, active]
+        cov = sse / (n_real - p) * np.linalg.inv(x.T @ x)
+        t = float(stats.t.ppf(0.975, n_real - p))
+    coefs = []
+    for k, term in enumerate(TERMS):
+        if k not in cols:
+            coefs.append(Coefficient(0.0, "excluded"))
+        elif full[k] <= 0:
+            unc = float(ols[cols.index(k)])
+            coefs.append(Coefficient(0.0, "dropped", unconstrained=unc))
+            why = "a negative damping" if unc < 0 else "no better than zero"
+            warnings.warn(f"{source} {dof}: {term} term dropped: unconstrained least squares "
+                          f"gives {unc:.4g}, {why}", FitWarning, stacklevel=2)
+        else:
+            se = ci = None
+            if cov is not None:
+                se = float(np.sqrt(cov[active.index(k), active.index(k)]))
+                ci = (float(full[k] - t * se), float(full[k] + t * se))
+            coefs.append(Coefficient(float(full[k]), "fitted", se, ci))
+    return DirectionFit(direction, model, coefs[0], coefs[1], rmse, rms, n_real, n_obs, p, v, r,
+                        resid, tuple(where), (0.0, float(v.max()) if n_real else 0.0))
+
+
+def fit_sweep(sweep: DragSweep, model: Model = "both") -> DampingFit:
+    """Fit a sweep: one fit per direction present, and their symmetric nominal."""
+    v, r = sweep.speeds, sweep.forces
+    fits = []
+    for direction in (+1, -1):
+        mask = (np.sign(v) == direction) | (v == 0)
+        if not np.any(np.sign(v) == direction):
+            continue
+        pts = np.flatnonzero(mask)
+        where = tuple(sweep.where[i] for i in pts) if sweep.where else ()
+        n_distinct = len(np.unique(v[pts][v[pts] != 0]))
+        needed = 1 if model in ("linear", "quadratic") else 2
+        if n_distinct < needed:
+            raise FitError(f"{sweep.dof}: {n_distinct} distinct speed(s) in direction "
+                           f"{direction:+d}; the {model} model needs at least {needed}",
+                           sweep.inputs[0].path if sweep.inputs else None,
+                           hint="add runs at more speeds or choose --model linear/quadratic")
+        fits.append(fit_direction(v[pts], r[pts], direction, model, where, sweep.dof,
+                                  sweep.source))
+    lin = float(np.mean([f.linear.value for f in fits]))
+    quad = float(np.mean([f.quadratic.value for f in fits]))
+    half = (0.0, 0.0)
+    if len(fits) == 2:
+        half = (abs(fits[0].linear.value - fits[1].linear.value) / 2,
+                abs(fits[0].quadratic.value - fits[1].quadratic.value) / 2)
+    return DampingFit(sweep.dof, sweep.source, tuple(fits), lin, quad, half)

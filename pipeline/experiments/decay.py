@@ -1,0 +1,551 @@
+"""Free-decay tests (seed 002 §IV): marker track + rig file → added mass and damping of the
+scale model, several runs → per-amplitude groups, similitude scale-up, Table 9.
+
+Angle (cfd_exports.md §4.3): pendulum θ = atan2(x − x_p, ±(y_p − y)), + when the track's y
+points up; torsion rig (camera above, looking down) ψ = ∓atan2(y − y_p, x − x_p), positive
+clockwise seen from above (Fossen yaw, z down).  NaN frames are dropped, never
+interpolated; t = frame / frame_rate (the measured rate of the setup, not the file's t).
+
+Rig terms (the pendulum of seed 002 Fig. 14), g and ρ explicit::
+
+    I = I_rod,pivot + I_model,G + m·l_G²
+    K = m·g·l_G − ρ·g·∇·l_B + m_rod·g·l_rod,G − ρ·g·∇_rod·l_rod,G
+
+and l = l_B, pivot → centre of buoyancy (the volume centroid, where added mass is taken).
+The fit itself is :mod:`auvmodel.pipeline.experiments.decay_fit`.
+
+Coupling: the model also rotates as it swings, so a pendulum identifies
+A_ii·l² + 2·s·A_ij·l + A_jj (s = +1 surge–pitch, −1 sway–roll, +1 heave–pitch with the
+model pitched 90° nose up), divided by l²: either that is reported as A_ii ("neglected") or
+panel-code values of A_ij and A_jj at model scale are subtracted ("subtracted").
+
+KC = U_max·T_d/D, U_max = l·max|θ̇| of the fitted motion (torsion: D/2·max|ψ̇|), D the
+equivalent-sphere diameter (6∇/π)^(1/3) of the model unless a length is given.
+
+Seed 002 Table 9 (:func:`seed002_table9`): the paper prints R = 3.33 but its numbers use
+R = 10/3, and it scaled the yaw added inertia with R³ where its own Table 7 (eq. 14) gives
+R⁵: with R⁵ the yaw difference is about 30 %, not 677 %.
+"""
+from __future__ import annotations
+
+import math
+import os
+import warnings
+from dataclasses import dataclass, field
+from typing import Literal, Mapping, Sequence
+
+import numpy as np
+from scipy import stats
+
+from auvmodel.parsers import registry
+from auvmodel.parsers.decay_setup import DecaySetup
+from auvmodel.parsers.errors import AssumptionWarning, FitError
+from auvmodel.parsers.records import DOFS, ROTATIONAL
+from auvmodel.parsers.tracks import Track
+
+from auvmodel.pipeline.experiments.decay_fit import (MIN_POINTS, CrossCheck, Damping, DecayWarning, OdeFit, RigTerms,
+                        RunValues, Select, cross_check, fit_ode, summarize_runs)
+from auvmodel.pipeline.experiments.decay_fit import _mean_block
+from auvmodel.pipeline.vehicle.matrix_checks import scale as similitude_scale
+
+G_STANDARD = 9.80665                        # [m/s²]
+CLEARANCE_FACTOR = 2.0                      # warn below this many model sizes D
+COUPLED = {"surge": ("A15", "A55", +1), "sway": ("A24", "A44", -1),
+           "heave": ("A35", "A55", +1)}
+Coupling = Literal["neglected", "subtracted"]
+
+
+@dataclass(frozen=True, eq=False)
+class DecayAngle:
+    """θ(t) of one track: t [s], theta [rad], the frames and file lines used."""
+    t: np.ndarray
+    theta: np.ndarray
+    frames: np.ndarray
+    lines: np.ndarray
+    pivot: tuple[float, float]               # [track units]
+    radius: float                            # marker distance from the pivot [m]
+    y_up: bool
+    path: str
+    assumptions: tuple[str, ...] = ()
+
+    def __post_init__(self):
+        for name in ("t", "theta", "frames", "lines"):
+            arr = np.array(getattr(self, name), copy=True)
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+
+
+def _fit_circle(x, y) -> tuple[float, float]:
+    """Centre of the least-squares circle through the points (Kasa's algebraic fit)."""
+    a = np.column_stack([x, y, np.ones_like(x)])
+    c = np.linalg.lstsq(a, x * x + y * y, rcond=None)[0]
+    return float(c[0] / 2), float(c[1] / 2)
+
+
+def decay_angle(track: Track, setup: DecaySetup) -> DecayAngle:
+    """θ(t) [rad] of ``track`` with the pivot, scale and y convention of ``setup``."""
+    ok = track.finite
+    if int(ok.sum()) < MIN_POINTS:
+        n = int(ok.sum())
+        what = "no finite point (every x, y is NaN or empty)" if n == 0 else \
+            f"only {n} finite point{'s' if n != 1 else ''}"
+        raise FitError(f"track '{track.name}' has {what}; a free-decay fit needs at least "
+                       f"{MIN_POINTS}", track.path, track.header_line,
+                       hint="digitise the marker in more frames (two periods or more)")
+    x, y = track.x[ok], track.y[ok]
+    notes = []
+    y_up = setup.y_up if setup.y_up is not None else track.y_up
+    pivot = setup.pivot
+    if pivot is None:
+        pivot = _fit_circle(x, y)
+        notes.append(f"no pivot in the setup: the centre of the circle fitted to the marker "
+                     f"path, ({pivot[0]:.6g}, {pivot[1]:.6g}) track units")
+    if y_up is None:
+        if setup.rig == "pendulum":
+            y_up = bool(np.median(pivot[1] - y) > 0)
+            notes.append(f"y axis {'up' if y_up else 'down'}: inferred from the marker "
+                         "hanging below the pivot")
+        else:
+            y_up = False
+            notes.append("y axis assumed down (image rows); only the sign of yaw depends "
+                         "on it")
+    sy = 1.0 if y_up else -1.0
+    if setup.rig == "pendulum":
+        theta = np.arctan2(x - pivot[0], sy * (pivot[1] - y))
+    else:
+        theta = np.unwrap(-sy * np.arctan2(y - pivot[1], x - pivot[0]))
+    mpu = setup.scale.metres_per_unit if setup.scale is not None else track.unit_factor
+    if mpu is None:
+        mpu = 1.0
+        notes.append("no scale in the setup and no unit in the track: metres assumed "
+                     "(the angle does not depend on it)")
+    radius = float(np.median(np.hypot(x - pivot[0], y - pivot[1])) * mpu)
+    for n in notes:
+        warnings.warn(f"{track.path}: {n}", AssumptionWarning, stacklevel=2)
+    return DecayAngle(track.frames[ok] / setup.frame_rate, theta, track.frames[ok],
+                      track.lines[ok], (float(pivot[0]), float(pivot[1])), radius,
+                      bool(y_up), track.path, tuple(notes))
+
+
+def rig_terms(setup: DecaySetup, g: float = G_STANDARD) -> tuple[RigTerms, tuple[str, ...]]:
+    """I, K and l of the decay equation from the setup (module docstring), and the
+    assumptions made for values the setup does not give."""
+    m, notes = setup.model, []
+    where = f"{setup.path}:{setup.lines.get('model', '')}"
+    if setup.rig == "torsion":
+        inertia = m.inertia
+        if inertia is None:
+            raise FitError("a torsion rig needs model.inertia about the spin axis [kg m²]",
+                           setup.path, setup.lines.get("model"))
+        if setup.rod is not None and setup.rod.inertia is not None:
+            inertia += setup.rod.inertia
+        return RigTerms(inertia, setup.spring_constant, 1.0, "torsion"), ()
+    rod = setup.rod
+    if m.displaced_volume is None:
+        raise FitError("model.displaced_volume is needed for the buoyancy moment",
+                       setup.path, setup.lines.get("model"),
+                       hint="give model.displaced_volume [m^3] and model.cb_from_pivot [m]")
+    l_g = m.cg_from_pivot
+    if l_g is None:
+        l_g = rod.length
+        notes.append(f"model CG taken at the rod end, {l_g:g} m from the pivot")
+    l_b = m.cb_from_pivot
+    if l_b is None:
+        l_b = l_g
+        notes.append("model CB taken at its CG")
+    i_model = m.inertia
+    if i_model is None:
+        i_model = 0.0
+        notes.append("model inertia about its CG not given: a point mass")
+    i_rod = rod.inertia
+    if i_rod is None:
+        i_rod = rod.mass * rod.length ** 2 / 3
+        notes.append("rod inertia about the pivot taken as m·L²/3 (uniform rod)")
+    l_rod = rod.cg_from_pivot
+    if l_rod is None:
+        l_rod = rod.length / 2
+        notes.append("rod CG taken at mid-length")
+    v_rod = rod.displaced_volume or 0.0
+    if rod.displaced_volume is None:
+        notes.append("rod buoyancy neglected (rod.displaced_volume not given)")
+    inertia = i_rod + i_model + m.mass * l_g ** 2
+    restoring = (m.mass * g * l_g - setup.rho * g * m.displaced_volume * l_b
+                 + rod.mass * g * l_rod - setup.rho * g * v_rod * l_rod)
+    if restoring <= 0:
+        raise FitError(f"the rig has no restoring moment (K = {restoring:.4g} N m/rad): the "
+                       "buoyancy moment exceeds the weight moment", setup.path,
+                       setup.lines.get("model"), hint="check masses, volume and distances")
+    for n in notes:
+        warnings.warn(f"{where}: {n}", AssumptionWarning, stacklevel=2)
+    return RigTerms(inertia, restoring, l_b, "pendulum"), tuple(notes)
+
+
+def characteristic_length(setup: DecaySetup) -> float | None:
+    """D: the equivalent-sphere diameter (6∇/π)^(1/3) of the model [m], None without ∇."""
+    v = setup.model.displaced_volume
+    return None if v is None else (6 * v / math.pi) ** (1 / 3)
+
+
+def tank_check(setup: DecaySetup, size: float | None,
+               factor: float = CLEARANCE_FACTOR) -> tuple[str, ...]:
+    """Warn (DecayWarning) when a tank clearance is below ``factor``·D: walls and the free
+    surface raise the added mass (seed 002's tank is 0.3 × 0.2 × 0.3 m)."""
+    tank, notes = setup.tank, []
+    if tank is None:
+        return ("tank not described: wall and free-surface effects not checked",)
+    if size is None:
+        return ("model size unknown: tank clearances not checked",)
+    where = f"{setup.path}:{setup.lines.get('tank', '')}"
+    doubts = [f"{name} clearance {c:g} m" for name, c in tank.clearances.items()
+              if c < factor * size]
+    dims = [d for d in (tank.length, tank.width, tank.depth) if d is not None]
+    if not tank.clearances and dims and min(dims) < (2 * factor + 1) * size:
+        doubts.append(f"smallest tank dimension {min(dims):g} m")
+    if not any(k in tank.clearances for k in ("surface", "free_surface", "top")):
+        notes.append("free-surface clearance not given")
+    if doubts:
+        msg = (f"{', '.join(doubts)} below {factor:g}·D = {factor * size:.3g} m (D = "
+               f"{size:.3g} m): walls and the free surface raise the identified added mass")
+        warnings.warn(f"{where}: {msg}", DecayWarning, stacklevel=3)
+        notes.append(msg)
+    return tuple(notes)
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """A value with its standard error and 95 % interval; state fitted|dropped|excluded."""
+    value: float
+    unit: str
+    stderr: float | None = None
+    ci95: tuple[float, float] | None = None
+    state: str = "fitted"
+
+    def block(self) -> dict:
+        out = {"value": float(self.value), "unit": self.unit, "state": self.state}
+        if self.stderr is not None and np.isfinite(self.stderr):
+            out["stderr"] = float(self.stderr)
+            out["ci95"] = [float(v) for v in self.ci95]
+        return out
+
+
+def _units(rig: str) -> tuple[str, str, str]:
+    return (("kg", "N s/m", "N s^2/m^2") if rig == "pendulum" else
+            ("kg m^2", "N m s/rad", "N m s^2/rad^2"))
+
+
+@dataclass(frozen=True, eq=False)
+class DecayRun:
+    """One decay record analysed: the fit, the cross-checks and the statements."""
+    dof: str
+    rig: str
+    added_mass: Estimate                     # A_ii (or the coupled sum / l², see coupling)
+    damping_linear: Estimate                 # model scale
+    damping_quadratic: Estimate
+    offset: float                            # θ_eq [rad]
+    rms: float                               # [rad]
+    period: float                            # T_d from the zero crossings [s]
+    period_stderr: float | None
+    log_decrement: float | None
+    zeta: float | None                       # from δ
+    zeta_fit: float                          # b₁l²/(2·√(K·J)), linear part only
+    amplitude: float                         # start amplitude [rad]
+    u_max: float                             # [m/s] or [rad·m/s] (torsion: at D/2)
+    kc: float | None
+    size: float | None                       # D [m]
+    rho: float                               # the tank water [kg/m^3]
+    coupling: dict
+    rig_terms: RigTerms
+    angle: DecayAngle
+    fit: OdeFit
+    check: CrossCheck
+    assumptions: tuple[str, ...]
+    inputs: tuple[dict, ...]
+
+    def isclose(self, other: "DecayRun", rtol: float = 1e-9) -> bool:
+        return (self.dof == other.dof and np.allclose(self.fit.values, other.fit.values,
+                                                      rtol=rtol, atol=0.0))
+
+    def summary(self) -> dict:
+        return {"file": _display(self.angle.path), "added_mass": float(self.added_mass.value),
+                "stderr": _f(self.added_mass.stderr), "damping_linear":
+                float(self.damping_linear.value), "damping_quadratic":
+                float(self.damping_quadratic.value), "rms": self.rms,
+                "period": self.period, "zeta": self.zeta, "amplitude": self.amplitude,
+                "u_max": self.u_max, "kc": self.kc, "n_points": self.fit.n_points}
+
+
+def _f(v):
+    return None if v is None or not np.isfinite(v) else float(v)
+
+
+def _display(path: str) -> str:
+    from auvmodel.pipeline.core.provenance import display_path
+    return display_path(path)
+
+
+def _inputs(*items) -> tuple[dict, ...]:
+    """Provenance; a record built in memory (no file behind it) has sha256 None."""
+    from auvmodel.pipeline.core.provenance import InputFile
+    return tuple({"path": _display(p), "sha256": InputFile.of(p, r).sha256 if
+                  os.path.isfile(p) else None, "read_as": r} for p, r in items)
+
+
+def analyse_decay(setup: DecaySetup, track: Track | None = None, *,
+                  damping: Damping = "both", coupling: Coupling = "neglected",
+                  coupling_values: Mapping[str, float] | None = None,
+                  size: float | None = None, g: float = G_STANDARD,
+                  clearance_factor: float = CLEARANCE_FACTOR) -> DecayRun:
+    """Fit one decay record.
+
+    Parameters
+    ----------
+    setup : the rig file (parsers/decay_setup.py).
+    track : the marker track; by default the setup's ``track`` file and name.
+    damping : ``both`` | ``linear`` | ``quadratic`` terms of the decay equation.
+    coupling : ``neglected`` (report (A_ii·l² + 2·s·A_ij·l + A_jj)/l² as A_ii) or
+        ``subtracted``, with ``coupling_values`` {A_ij name: value, A_jj name: value} at
+        model scale [kg·m, kg·m²], e.g. {"A15": ..., "A55": ...} for surge.
+    size : D for KC and the tank check [m]; default the equivalent-sphere diameter.
+    g : gravity [m/s²], recorded in the block.
+    """
+    if track is None:
+        if setup.track_file is None:
+            raise FitError("the setup names no track file and none was given", setup.path,
+                           hint="add 'track: {file: ...}' to the setup")
+        track = registry.read(setup.track_file, format=setup.track_format,
+                              families=("track",)).track(setup.track_name)
+    rig, notes = rig_terms(setup, g)
+    angle = decay_angle(track, setup)
+    check = cross_check(angle.t - angle.t[0], angle.theta)
+    fit = fit_ode(angle.t, angle.theta, rig, damping, check, track.path, track.header_line)
+    size = characteristic_length(setup) if size is None else size
+    notes = notes + angle.assumptions + tank_check(setup, size, clearance_factor)
+    v, se, ci = fit.values, fit.stderr, fit.ci95
+    units = _units(setup.rig)
+    coupling_block, shift = _coupling(setup, rig, coupling, coupling_values)
+    est = [Estimate(float(v[k]) - (shift if k == 0 else 0.0), units[k], _f(se[k]),
+                    None if not np.isfinite(se[k]) else
+                    (float(ci[k, 0]) - (shift if k == 0 else 0.0),
+                     float(ci[k, 1]) - (shift if k == 0 else 0.0)), fit.state[k])
+           for k in range(3)]
+    j = rig.inertia + v[0] * rig.length ** 2
+    if j <= rig.inertia:
+        msg = (f"negative added {'mass' if rig.kind == 'pendulum' else 'inertia'} "
+               f"{v[0]:.4g} {units[0]}: the observed period needs J = {j:.4g} kg m², less "
+               f"than the dry inertia {rig.inertia:.4g}; check the setup's inertia, masses "
+               "and distances")
+        warnings.warn(f"{track.path}: {msg}", DecayWarning, stacklevel=2)
+        notes += (msg,)
+    zeta_fit = float(v[1] * rig.length ** 2 / (2 * math.sqrt(rig.restoring * j))) if j > 0 \
+        else float("nan")
+    u_max = fit.u_max if rig.kind == "pendulum" else fit.u_max * (size or 0.0) / 2
+    kc = u_max * check.period / size if size else None
+    inputs = _inputs((setup.path, setup.format), (track.path, track.format))
+    return DecayRun(setup.dof, setup.rig, *est, float(v[5]), fit.rms, float(check.period),
+                    _f(check.period_stderr), check.log_decrement, check.zeta, zeta_fit,
+                    fit.amplitude, float(u_max), kc, size, setup.rho, coupling_block, rig, angle, fit,
+                    check, tuple(notes), inputs)
+
+
+def _coupling(setup, rig, coupling, values) -> tuple[dict, float]:
+    if rig.kind == "torsion":
+        return {"assumption": "pure rotation about the spring axis",
+                "identified": f"A{DOFS.index(setup.dof) + 1}{DOFS.index(setup.dof) + 1} "
+                              "about the spin axis"}, 0.0
+    i = DOFS.index(setup.dof) + 1
+    cross, rot, s = COUPLED[setup.dof]
+    l = rig.length
+    sign = "+" if s > 0 else "-"
+    block = {"assumption": coupling, "length": l,
+             "identified": f"(A{i}{i}·l² {sign} 2·{cross}·l + {rot}) / l², l = {l:g} m "
+                           "(pivot → centre of buoyancy)"}
+    if setup.dof == "heave":
+        block["orientation"] = "model pitched 90° nose up (its z axis along the swing)"
+    if coupling == "neglected":
+        block["note"] = f"{cross} and {rot} neglected: the value is an upper estimate of " \
+                        f"A{i}{i} when they are positive"
+        return block, 0.0
+    if not values or cross not in values or rot not in values:
+        raise FitError(f"coupling 'subtracted' needs {cross} and {rot} at model scale",
+                       setup.path, hint=f"give coupling_values={{'{cross}': ..., '{rot}': ...}}")
+    shift = (2 * s * values[cross] * l + values[rot]) / l ** 2
+    block["subtracted"] = {cross: float(values[cross]), rot: float(values[rot]),
+                           "shift": float(shift)}
+    return block, float(shift)
+
+
+# --- several runs ------------------------------------------------------------------------------
+
+def run_values(run: DecayRun, group_by: Literal["u_max", "amplitude"] = "u_max"
+               ) -> RunValues:
+    return RunValues(run.added_mass.value, run.rms, getattr(run, group_by), run.kc,
+                     _display(run.angle.path))
+
+
+def scale_added_mass(value: float, dof: str, ratio: float, rho_model: float | None = None,
+                     rho_full: float | None = None) -> float:
+    """A diagonal added mass [kg] or inertia [kg m²] of ``dof`` scaled by similitude:
+    R³ translation, R⁵ rotation and the density ratio (seed 002 Table 7, eq. 14);
+    ``ratio`` = L_full / L_model."""
+    k = DOFS.index(dof)
+    m = np.zeros((6, 6))
+    m[k, k] = value
+    return float(similitude_scale(m, ratio, rho_model, rho_full)[k, k])
+
+
+@dataclass(frozen=True, eq=False)
+class DecayAnalysis:
+    """One DOF's free-decay result over its runs, ready for the spec (:meth:`as_block`)."""
+    dof: str
+    rig: str
+    runs: tuple[DecayRun, ...]
+    summary: dict
+    scaled: dict | None = None
+    g: float = G_STANDARD
+    assumptions: tuple[str, ...] = field(default=())
+
+    def isclose(self, other: "DecayAnalysis", rtol: float = 1e-9) -> bool:
+        return len(self.runs) == len(other.runs) and all(
+            a.isclose(b, rtol) for a, b in zip(self.runs, other.runs))
+
+    def as_block(self) -> dict:
+        units = _units(self.rig)
+        nominal = self.summary["nominal"]
+        ref = self.runs[0]
+        if len(self.runs) == 1:
+            am = ref.added_mass.block()
+        else:
+            am = {"value": nominal["mean"], "unit": units[0], "rule": nominal["rule"]}
+            if "std" in nominal:
+                am.update({"stderr": nominal["std"] / math.sqrt(nominal["n"]),
+                           "ci95": nominal["ci95"]})
+
+        def mean_est(name):
+            vals = [getattr(r, name) for r in self.runs]
+            if len(vals) == 1:
+                return dict(vals[0].block(), scale="model")
+            return dict(_mean_block([v.value for v in vals]), unit=vals[0].unit,
+                        scale="model", value=float(np.mean([v.value for v in vals])))
+        periods = [r.period for r in self.runs]
+        block = {
+            "kind": "free-decay", "dof": self.dof, "rig": self.rig,
+            "added_mass": am,
+            "damping_linear": mean_est("damping_linear"),
+            "damping_quadratic": mean_est("damping_quadratic"),
+            "rms": {"value": float(np.mean([r.rms for r in self.runs])), "unit": "rad"},
+            "period": {"value": float(np.mean(periods)), "unit": "s",
+                       "from": "zero crossings"},
+            "zeta": {"log_decrement": _f(np.mean([r.zeta for r in self.runs
+                                                  if r.zeta is not None]) if any(
+                         r.zeta is not None for r in self.runs) else None),
+                     "fit_linear": float(np.mean([r.zeta_fit for r in self.runs]))},
+            "coupling": ref.coupling,
+            "runs": [r.summary() for r in self.runs],
+            "per_amplitude": self.summary["per_amplitude"],
+            "all_runs": self.summary["all_runs"],
+            "trend": self.summary["trend"],
+            "select": self.summary["select"],
+            "kc_length": {"value": _f(ref.size), "unit": "m",
+                          "what": "equivalent-sphere diameter (6V/pi)^(1/3) unless given"},
+            "fluid": {"g": self.g},
+            "uncertainty": "Jacobian covariance of the ODE fit (track noise only; setup "
+                           "inertia, restoring moment and l are taken as exact)",
+            "assumptions": sorted(set(a for r in self.runs for a in r.assumptions)
+                                  | set(self.assumptions)),
+            "inputs": [i for r in self.runs for i in r.inputs],
+        }
+        if self.scaled is not None:
+            block["scaled"] = self.scaled
+        return _plain(block)
+
+
+def _plain(v):
+    """Builtin types only (YAML-able): numpy scalars → float/int, tuples → lists."""
+    if isinstance(v, dict):
+        return {str(k): _plain(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple, np.ndarray)):
+        return [_plain(x) for x in v]
+    if isinstance(v, (bool, np.bool_)):
+        return bool(v)
+    if isinstance(v, (int, np.integer)):
+        return int(v)
+    if isinstance(v, (float, np.floating)):
+        return float(v)
+    return v
+
+
+def analyse_runs(runs: Sequence[DecayRun], *, select: Select = "all",
+                 group_by: Literal["u_max", "amplitude"] = "u_max", tolerance: float = 0.05,
+                 ratio: float | None = None, rho_full: float | None = None,
+                 panel_value: float | None = None, g: float = G_STANDARD) -> DecayAnalysis:
+    """Combine the runs of one DOF; with ``ratio`` (L_full/L_model) scale the nominal added
+    mass to full size (density ratio when ``rho_full`` is given) and compare it with a
+    full-scale ``panel_value`` as |panel − experiment| / experiment (seed 002 Table 9).
+    Damping is not scaled (it stays at model scale)."""
+    if not runs:
+        raise FitError("no decay runs to combine")
+    dofs = {r.dof for r in runs}
+    if len(dofs) > 1:
+        raise FitError(f"the runs are of different DOFs ({', '.join(sorted(dofs))})")
+    summary = summarize_runs([run_values(r, group_by) for r in runs], select, tolerance)
+    scaled = None
+    if ratio is not None:
+        rho_model = runs[0].rho
+        value = summary["nominal"]["mean"]
+        full = scale_added_mass(value, runs[0].dof, ratio, rho_model if rho_full else None,
+                                rho_full)
+        k = 5 if runs[0].dof in ROTATIONAL else 3
+        scaled = {"value": full, "unit": _units(runs[0].rig)[0], "ratio": float(ratio),
+                  "exponent": k, "density_ratio": (rho_full / rho_model) if rho_full else 1.0,
+                  "model_value": value, "damping": "not scaled (model scale)"}
+        if panel_value is not None:
+            scaled["panel"] = {"value": float(panel_value), "percent_difference":
+                               100 * abs(panel_value - full) / abs(full)}
+    return DecayAnalysis(runs[0].dof, runs[0].rig, tuple(runs), summary, scaled, g)
+
+
+# --- seed 002 Table 9 ----------------------------------------------------------------------------
+
+SEED002_SCALE = {"surge": 0.580, "sway": 1.489, "heave": 3.069, "yaw": 0.008}  # Table 9/8a–d
+SEED002_WAMIT = {"surge": 21.140, "sway": 51.700, "heave": 92.450, "yaw": 2.303}  # Table 9
+SEED002_PRINTED = {"surge": 2.0, "sway": 6.0, "heave": 19.0, "yaw": 677.0}      # [%]
+SEED002_RATIO = 10 / 3                      # its numbers; the text prints 3.33
+
+
+@dataclass(frozen=True)
+class Table9Row:
+    dof: str
+    scale_value: float                      # [kg] or [kg m²], model scale
+    exponent: int                           # R^k
+    full_scale: float
+    wamit: float
+    percent: float                          # |WAMIT − experiment| / experiment [%]
+    paper_percent: float
+    note: str = ""
+
+
+def seed002_table9(yaw_exponent: Literal[3, 5] = 5, ratio: float = SEED002_RATIO
+                   ) -> tuple[Table9Row, ...]:
+    """Seed 002 Table 9: the scale-model added masses scaled up by similitude and compared
+    with WAMIT as |WAMIT − experiment| / experiment.
+
+    ``yaw_exponent=5`` is the paper's own rule (Table 7, eq. 14: rotation–rotation R⁵) and
+    gives about 30 %; ``yaw_exponent=3`` reproduces the printed 677 %, which came from
+    scaling the added inertia like a mass.  Surge, sway and heave (R³) give 2, 6 and 19 %
+    with R = 10/3 (0.580·(10/3)³ = 21.48, the printed scale-up).
+    """
+    rows = []
+    for dof, value in SEED002_SCALE.items():
+        if dof == "yaw" and yaw_exponent == 3:
+            full, k = value * ratio ** 3, 3
+            note = ("the paper's yaw row: the added inertia scaled with R³ like a mass; by "
+                    "its own Table 7 rule it scales with R⁵")
+        else:
+            full = scale_added_mass(value, dof, ratio)
+            k = 5 if dof in ROTATIONAL else 3
+            note = ("R⁵ (Table 7, eq. 14): the paper printed 677 % because it used R³"
+                    if dof == "yaw" else "")
+        wamit = SEED002_WAMIT[dof]
+        rows.append(Table9Row(dof, value, k, full, wamit, 100 * abs(wamit - full) / full,
+                              SEED002_PRINTED[dof], note))
+    return tuple(rows)

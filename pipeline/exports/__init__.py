@@ -1,0 +1,1 @@
+"""Exports of the spec to simulators (gz-sim, UUV Simulator) and files (MSS MAT, JSON)."""

@@ -1,0 +1,1 @@
+"""Time-domain runs of the nonlinear model: thrust steps, schedules, waypoint missions."""

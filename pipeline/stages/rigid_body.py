@@ -1,0 +1,62 @@
+"""``rigid-body``: the spec's rigid-body block, which every command that needs M_RB reads."""
+from __future__ import annotations
+
+import numpy as np
+
+from auvmodel.parsers.errors import SpecError
+
+from auvmodel.pipeline.core import spec as specs
+from auvmodel.pipeline.vehicle.rigid_body import RigidBody, about_reference, inertia_tensor, mass_matrix
+
+OWNER = "rigid-body"
+PRODUCTS_CONVENTION = ("Fossen: I = [[Ix, -Ixy, -Ixz], [-Ixy, Iy, -Iyz], [-Ixz, -Iyz, Iz]] "
+                       "with Ixy = integral of x y dm (positive integrals)")
+
+
+def rigid_body_block(mass: float, r_g, moments, products=(0.0, 0.0, 0.0),
+                     products_sign: str = "fossen", about: str = "cg",
+                     volume: float | None = None, r_b=None, rho: float | None = None,
+                     g: float | None = None) -> dict:
+    """The block: M_RB about the spec's reference point, W and B when ρ, g and ∇ are known."""
+    if mass <= 0:
+        raise SpecError("the mass must be positive [kg]")
+    if any(m <= 0 for m in moments):
+        raise SpecError("the principal moments Ix, Iy, Iz must be positive [kg m^2]")
+    tensor = inertia_tensor(moments, products, products_sign)
+    inertia_o = about_reference(mass, r_g, tensor, about)
+    body = RigidBody(mass, np.asarray(r_g, float), inertia_o, volume,
+                     None if r_b is None else np.asarray(r_b, float))
+    if np.any(np.linalg.eigvalsh(body.inertia_g) <= 0):
+        raise SpecError("the inertia tensor about the CG is not positive definite",
+                        hint="check the products of inertia and their sign convention "
+                             "(--products-sign)")
+    block = {"owner": OWNER, "mass": mass, "r_g": list(map(float, r_g)),
+             "inertia_about_reference": inertia_o.tolist(),
+             "inertia_about_cg": body.inertia_g.tolist(),
+             "inertia_given_about": about, "products_of_inertia": PRODUCTS_CONVENTION,
+             "mass_matrix": mass_matrix(body).tolist(),
+             "volume": volume, "r_b": None if r_b is None else list(map(float, r_b))}
+    if g is not None:
+        block["weight"] = mass * g
+        if volume is not None and rho is not None:
+            block["buoyancy"] = rho * g * volume
+    return block
+
+
+def put_rigid_body(spec: dict | None, command: str, rho=None, g=None, **kwargs) -> dict:
+    out = spec if spec is not None else specs.new_spec()
+    fluid = out["fluid"]
+    for key, value in (("rho", rho), ("g", g)):
+        if value is not None:
+            if fluid.get(key) is not None and not np.isclose(fluid[key], value):
+                raise SpecError(f"--{key} {value:g} disagrees with the spec's fluid {key} = "
+                                f"{fluid[key]:g}", hint="drop the option or start a new spec")
+            fluid[key] = value
+    old = out.get("rigid_body")
+    if old and old.get("owner") not in (None, OWNER):
+        raise SpecError(f"the rigid-body block belongs to `auvmodel {old['owner']}`")
+    out["rigid_body"] = rigid_body_block(rho=fluid.get("rho"), g=fluid.get("g"), **kwargs)
+    from auvmodel.pipeline.added_mass.sources import refresh_totals
+    refresh_totals(out)
+    specs.record_command(out, command, [])
+    return out

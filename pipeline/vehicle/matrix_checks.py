@@ -1,0 +1,125 @@
+"""Checks on 6×6 mass-like matrices: symmetry, positive definiteness, source comparison,
+the diagonal simplification — and the transformations the added-mass path needs.
+
+Symmetry per pair: |a_ij − a_ji| / √|a_ii·a_jj|, which is consistent in units for the mixed
+(translation–rotation) entries; ideal-fluid added mass is symmetric, so a large value means
+a numerical or transcription problem (seed 000 eq. 13, MCC: pair 5–6 about 18 %).
+Positive definiteness from the eigenvalues of the symmetric part ½(M + Mᵀ) (seed 000 eq. 13:
+smallest −1.128 — not positive definite; gz-sim crashes on such a matrix).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from auvmodel.parsers.records import DOFS
+
+# WAMIT's axes (x forward, y port, z up) → Fossen body axes (x forward, y starboard, z down)
+# when the geometry's x points forward: A' = T·A·T (shared reference wamit.md)
+T_WAMIT_TO_FOSSEN = np.diag([1.0, -1.0, -1.0, 1.0, -1.0, -1.0])
+# the same body axes with x pointing aft (a geometry modelled stern first)
+T_WAMIT_XAFT_TO_FOSSEN = np.diag([-1.0, 1.0, -1.0, -1.0, 1.0, -1.0])
+
+
+@dataclass(frozen=True)
+class SymmetryCheck:
+    worst_pair: tuple[int, int]           # 1-based DOF numbers
+    worst_relative: float                 # |a_ij − a_ji| / √|a_ii a_jj|
+    threshold: float
+    flagged: bool
+    relative: np.ndarray                  # the whole pair table (upper triangle)
+
+
+@dataclass(frozen=True)
+class DefinitenessCheck:
+    eigenvalues: np.ndarray               # of the symmetric part, ascending
+    positive_definite: bool
+
+
+def symmetry(m, threshold: float = 0.01) -> SymmetryCheck:
+    m = np.asarray(m, float)
+    d = np.sqrt(np.abs(np.outer(np.diag(m), np.diag(m))))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rel = np.where(d > 0, np.abs(m - m.T) / d, np.where(m == m.T, 0.0, np.inf))
+    upper = np.triu(rel, 1)
+    search = np.where(np.triu(np.ones_like(rel, bool), 1), upper, -1.0)   # pairs i < j only
+    i, j = np.unravel_index(int(np.argmax(search)), upper.shape)
+    worst = float(upper[i, j])
+    return SymmetryCheck((int(i) + 1, int(j) + 1), worst, threshold, worst > threshold, upper)
+
+
+def definiteness(m) -> DefinitenessCheck:
+    m = np.asarray(m, float)
+    eig = np.linalg.eigvalsh(0.5 * (m + m.T))
+    return DefinitenessCheck(eig, bool(eig[0] > 0))
+
+
+def symmetrize(m) -> tuple[np.ndarray, float]:
+    """½(M + Mᵀ), and what it discarded: the largest antisymmetric entry relative to the
+    largest diagonal entry."""
+    m = np.asarray(m, float)
+    anti = 0.5 * (m - m.T)
+    return 0.5 * (m + m.T), float(np.max(np.abs(anti)) / np.max(np.abs(np.diag(m))))
+
+
+def diagonal_simplification(m) -> tuple[np.ndarray, dict]:
+    """diag(M) and the size of what it drops (seed 002 eq. 12 from eq. 11)."""
+    m = np.asarray(m, float)
+    off = m - np.diag(np.diag(m))
+    d = np.sqrt(np.abs(np.outer(np.diag(m), np.diag(m))))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rel = np.where(d > 0, np.abs(off) / d, 0.0)
+    i, j = np.unravel_index(int(np.argmax(rel)), rel.shape)
+    return np.diag(np.diag(m)), {
+        "largest_dropped_relative": float(rel[i, j]), "largest_dropped_pair": [int(i) + 1,
+                                                                               int(j) + 1],
+        "dropped_norm_relative": float(np.linalg.norm(off) / np.linalg.norm(m))}
+
+
+def compare(a, b, names: tuple[str, str] = ("a", "b")) -> dict:
+    """Entry-by-entry comparison of two matrices (seed 000 Table 5: WAMIT vs MCC)."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    diff = b - a
+    with np.errstate(divide="ignore", invalid="ignore"):
+        pct = np.where(a != 0, 100.0 * diff / np.abs(a), np.where(diff == 0, 0.0, np.inf))
+    diag_pct = np.diag(pct)
+    zero_a, zero_b = a == 0, b == 0
+    k = int(np.argmax(np.abs(diag_pct)))
+    return {"reference": names[0], "other": names[1], "difference": diff.tolist(),
+            "diagonal_percent": dict(zip(DOFS, map(float, diag_pct))),
+            "max_diagonal_deviation": {"dof": DOFS[k], "percent": float(diag_pct[k])},
+            "max_abs_difference": float(np.max(np.abs(diff))),
+            "zero_pattern_differs": bool(np.any(zero_a != zero_b))}
+
+
+def to_fossen(m, axes: str = "x-forward") -> np.ndarray:
+    """A WAMIT (z up) matrix in Fossen body axes: T·A·T."""
+    t = {"x-forward": T_WAMIT_TO_FOSSEN, "x-aft": T_WAMIT_XAFT_TO_FOSSEN}[axes]
+    return t @ np.asarray(m, float) @ t
+
+
+def transfer(m, r) -> np.ndarray:
+    """Move a 6×6 matrix from its origin to the point r (in the old origin's axes):
+    M' = H(r)ᵀ·M·H(r) (Fossen 2021 eq. 7.18)."""
+    from auvmodel.pipeline.vehicle.rigid_body import transform_h
+    h = transform_h(r)
+    return h.T @ np.asarray(m, float) @ h
+
+
+# similitude exponents of added mass: translation–translation R³, mixed R⁴, rotation R⁵
+def similitude_exponents() -> np.ndarray:
+    k = np.full((6, 6), 4)
+    k[:3, :3] = 3
+    k[3:, 3:] = 5
+    return k
+
+
+def scale(m, ratio: float, rho_from: float | None = None, rho_to: float | None = None
+          ) -> np.ndarray:
+    """Scale-model → full-scale added mass: A_full = (ρ_full/ρ_model)·R^k·A_model
+    (seed 002 Table 7, eq. 14); ``ratio`` = L_full / L_model (below 1 goes the other way)."""
+    if ratio <= 0:
+        raise ValueError("the length ratio must be positive")
+    density = 1.0 if rho_from is None or rho_to is None else rho_to / rho_from
+    return density * np.asarray(m, float) * ratio ** similitude_exponents()
