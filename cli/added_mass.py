@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import click
 
-from .common import command_line, guarded, write_output
+from .common import command_line, write_output
 
 
 @click.command("added-mass")
@@ -52,7 +52,6 @@ from .common import command_line, guarded, write_output
               help="Also write the solved matrix as a WAMIT .1 file.")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
               help="Create or update this spec (its added-mass sources only).")
-@guarded
 def added_mass(sources, rho, length, out_file, gdf, format_, units, negative, axes, limit, period,
                frequency_column, bodies, body, origin_at, symmetrize, pair_threshold, source,
                primitives, mesh, mesh_units, mesh_axes, symmetry, depth, omegas, depth_study,

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import click
 
-from .common import guarded, write_output
+from .common import EXIT_DRIFT, write_output
 
 
 @click.command("batch")
@@ -19,7 +19,6 @@ from .common import guarded, write_output
               help="Submit the jobs to this dask.distributed scheduler (extra dist).")
 @click.option("--json", "json_path", type=click.Path(dir_okay=False), help="JSON summary.")
 @click.option("--junit", type=click.Path(dir_okay=False), help="JUnit XML for CI servers.")
-@guarded
 def batch(inputs, jobs_n, outdir, scheduler, json_path, junit):
     """Build many manifests (files, or folders searched for *.yaml manifests).
 
@@ -60,7 +59,6 @@ def _is_manifest(path: Path) -> bool:
 @click.argument("b", type=click.Path(exists=True, dir_okay=False))
 @click.option("--rtol", type=float, default=1e-9, show_default=True)
 @click.option("--atol", type=float, default=0.0, show_default=True)
-@guarded
 def diff(a, b, rtol, atol):
     """Compare two specs number by number, ignoring provenance; exit 4 on drift."""
     from auvmodel.pipeline.core import spec as specs
@@ -68,4 +66,4 @@ def diff(a, b, rtol, atol):
     result = diff_specs(specs.load(a), specs.load(b), rtol, atol)
     click.echo(specs.dump_plain(result.as_block()), nl=False)
     if result.drift:
-        sys.exit(4)
+        sys.exit(EXIT_DRIFT)

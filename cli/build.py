@@ -9,15 +9,24 @@ from .common import command_line, guarded
 
 
 @click.command("build")
-@click.argument("manifest", type=click.Path(dir_okay=False))
+@click.argument("manifest", type=click.Path(dir_okay=False), required=False)
 @click.option("--outdir", default="build-out", show_default=True,
               type=click.Path(file_okay=False), help="Where the spec, exports and report go.")
+@click.option("--schema", "show_schema", is_flag=True,
+              help="Print the manifest's keys (section, type, default, unit) and exit.")
 @guarded
-def build(manifest, outdir):
+def build(manifest, outdir, show_schema):
     """Every stage from a vehicle manifest: spec, plots, exports and a report.
 
-    Exit 3 when a quality gate of the manifest fails.
+    Exit 3 when a quality gate of the manifest fails.  `--schema` prints every key a
+    manifest may hold; any other key is refused with its line.
     """
+    if show_schema:
+        from auvmodel.pipeline.build.manifest_schema import describe
+        click.echo(describe(), nl=False)
+        return
+    if manifest is None:
+        raise click.UsageError("give a MANIFEST (or --schema for the keys it may hold)")
     from auvmodel.pipeline.build.build import build as run
     result = run(manifest, outdir, command_line())
     for path in (result.spec_path, result.report_path, *result.files):

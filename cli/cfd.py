@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import click
 
-from .common import guarded, write_output
+from .common import EXIT_GATE_FAILED, write_output
 
 
 @click.group("cfd")
@@ -32,7 +32,6 @@ def _emit(block: dict, out: str | None) -> None:
 @click.option("--tolerance", type=float, default=5.0, show_default=True,
               help="Converged range: within this of the reference [%].")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False), help="YAML output.")
-@guarded
 def mesh_study(table, quantity, face_size, cells, dimensions, formal_order, high_order,
                selected, tolerance, out):
     """Relative changes, observed order, Richardson extrapolation and GCI (Celik et al. 2008)."""
@@ -51,7 +50,6 @@ def mesh_study(table, quantity, face_size, cells, dimensions, formal_order, high
               help="Pass when every error is within this [%].")
 @click.option("--format", "format_", metavar="NAME", help="Input format.")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False), help="YAML output.")
-@guarded
 def validate(table, experiment, numerical, printed, tolerance, format_, out):
     """Numerical against experimental values per speed: errors, mean, maximum, pass/fail."""
     from auvmodel.pipeline.cfd.validate import validate as run
@@ -59,7 +57,7 @@ def validate(table, experiment, numerical, printed, tolerance, format_, out):
                  tolerance_percent=tolerance, format=format_)
     _emit(result.as_block(), out)
     if result.as_block().get("result") == "fail":
-        raise SystemExit(3)
+        raise SystemExit(EXIT_GATE_FAILED)
 
 
 @cfd.command("sweep")
@@ -79,7 +77,6 @@ def validate(table, experiment, numerical, printed, tolerance, format_, out):
 @click.option("--baseline", type=float, help="The baseline design's parameter value.")
 @click.option("--final", type=float, help="The final design's parameter value.")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False), help="YAML output.")
-@guarded
 def sweep(table, parameter, quantities, order, goal, tie_tolerance, change, baseline, final,
           out):
     """A quantity against a design parameter: polynomial fit, optimum and bracket, raw best."""
@@ -121,7 +118,6 @@ def sweep(table, parameter, quantities, order, goal, tie_tolerance, change, base
               help="Also write the diagonal terms into this spec as damping and added-mass "
                    "sources (owner `cfd pmm`), merged like any other source.")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False), help="YAML output.")
-@guarded
 def pmm(histories, motion, amplitude, frequency, frequency_unit, trim, body_mass, restoring,
         rho, length, speed, nondim, into, out):
     """Added mass and damping from forced harmonic motion: F = F0 + Fs sin wt + Fc cos wt."""
@@ -152,10 +148,9 @@ def pmm(histories, motion, amplitude, frequency, frequency_unit, trim, body_mass
 @click.option("--length", type=float, help="Reference length L [m].")
 @click.option("--speed", type=float, help="Reference speed U [m/s].")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False), help="YAML output.")
-@guarded
 def steady(table, force, terms, rho, length, speed, out):
     """Hydrodynamic derivatives from steady straight-line and drift runs (least squares)."""
-    from auvmodel.pipeline.cfd.pmm import steady_coefficients
+    from auvmodel.pipeline.cfd.steady import steady_coefficients
     _emit(steady_coefficients(table, force=force, terms=list(terms), rho=rho, length=length,
                               speed=speed).as_block(), out)
 
@@ -173,7 +168,6 @@ def steady(table, force, terms, rho, length, speed, out):
 @click.option("--correlation", type=click.Choice(["schlichting", "ittc57"]),
               default="schlichting", show_default=True, help="Flat-plate skin friction.")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False), help="YAML output.")
-@guarded
 def setup(length, speeds, fluid, temperature, y_plus, correlation, out):
     """Reynolds number, regime, fluid domain and first-cell height before a CFD run."""
     from auvmodel.pipeline.cfd.setup import cfd_setup

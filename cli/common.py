@@ -1,6 +1,7 @@
 """What every command shares: the error boundary, warnings on stderr, the output rule."""
 from __future__ import annotations
 
+import contextlib
 import functools
 import shlex
 import sys
@@ -13,27 +14,48 @@ def command_line() -> str:
     return "auvmodel " + " ".join(shlex.quote(a) for a in sys.argv[1:])
 
 
+# The one table of exit codes: every command exits with one of these.
+EXIT_OK, EXIT_BAD_INPUT, EXIT_USAGE, EXIT_GATE_FAILED, EXIT_DRIFT = 0, 1, 2, 3, 4
+EXIT_CODES = {
+    EXIT_OK: "success",
+    EXIT_BAD_INPUT: "bad input: the message names path:line and what to do",
+    EXIT_USAGE: "usage error (click's own)",
+    EXIT_GATE_FAILED: "a quality gate failed (build, batch, cfd validate)",
+    EXIT_DRIFT: "diff found drift",
+}
+
+
 def _show_warning(message, category, filename, lineno, file=None, line=None):
     click.echo(f"warning: {message}", err=True)
 
 
+@contextlib.contextmanager
+def error_boundary():
+    """Bad input → ``error: path:line: ...`` on stderr and exit 1; bugs stay tracebacks.
+
+    The command group enters this once around every command (``main.LazyGroup.invoke``),
+    so a new command cannot forget it.  Warnings go to stderr as ``warning: ...``, once each.
+    """
+    from auvmodel.parsers.errors import AuvModelError
+    old = warnings.showwarning
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("always")
+            warnings.showwarning = _show_warning
+            yield
+    except AuvModelError as exc:
+        click.echo(f"error: {exc}", err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    finally:
+        warnings.showwarning = old
+
+
 def guarded(func):
-    """Bad input → ``error: path:line: ...`` on stderr and exit 1; bugs stay tracebacks."""
+    """The error boundary around one command called on its own (outside the group)."""
     @functools.wraps(func)
     def wrapper(*args, **kwargs):
-        from auvmodel.parsers.errors import AuvModelError
-        old = warnings.showwarning
-        warnings.showwarning = _show_warning
-        try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("always")
-                warnings.showwarning = _show_warning
-                return func(*args, **kwargs)
-        except AuvModelError as exc:
-            click.echo(f"error: {exc}", err=True)
-            sys.exit(1)
-        finally:
-            warnings.showwarning = old
+        with error_boundary():
+            return func(*args, **kwargs)
     return wrapper
 
 

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import click
 
-from .common import DOF_CHOICE, command_line, guarded, write_output
+from .common import DOF_CHOICE, command_line, write_output
 
 
 @click.command("compensate")
@@ -31,7 +31,6 @@ from .common import DOF_CHOICE, command_line, guarded, write_output
 @click.option("--warn-limits", is_flag=True, help="Warn instead of refusing beyond a limit.")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
               help="Create or update this spec (its compensator block only).")
-@guarded
 def compensate(spec_path, dof, d_la, target_margin, speed_range, nominal_coeffs, model_name,
                model_coeffs, tau_max, x0, no_intervals, warn_limits, out):
     """Cancel a DOF's nonlinear damping and report the linear plant's uncertainty margin.

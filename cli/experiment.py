@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import click
 
-from .common import command_line, guarded, parse_added_mass, write_output
+from .common import command_line, parse_added_mass, write_output
 
 
 @click.group("experiment")
@@ -35,7 +35,6 @@ def experiment():
 @click.option("--plot", type=click.Path(dir_okay=False),
               help="PNG of thrust against speed with the fits (extra plot).")
 @click.option("-q", "--quiet", is_flag=True, help="No report on stderr.")
-@guarded
 def pool(log, thrust_table, deduction, transient, inertia, tether_quadratic, thrust_sigma,
          model, source, rho, plot, out, quiet):
     """Steady speed against thrust from a camera-timing log, fitted like a CFD sweep."""
@@ -75,7 +74,6 @@ def pool(log, thrust_table, deduction, transient, inertia, tether_quadratic, thr
               help="PNG of the tracked angle and the fitted decay (extra plot).")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
               help="Create or update this spec (its added-mass experiments only).")
-@guarded
 def decay(tracks, setup_path, ratio, rho_full, select, coupling, damping, source, plot, out):
     """Added mass and damping from free-decay tracks of a pendulum or torsion rig."""
     import yaml

@@ -3,13 +3,14 @@ from __future__ import annotations
 
 import click
 
-from .common import guarded
+from auvmodel.pipeline.exports import KINDS
+
 
 
 @click.command("export")
 @click.argument("spec_path", metavar="SPEC", type=click.Path(exists=True, dir_okay=False))
-@click.option("--kind", type=click.Choice(["gz-sim", "uuv", "mss-mat", "json"]), required=True,
-              help="gz-sim Hydrodynamics SDF, UUV Simulator plugin, MSS-style MAT, or JSON.")
+@click.option("--kind", type=click.Choice(list(KINDS)), required=True,
+              help="; ".join(f"{k}: {what}" for k, (_, _, what) in KINDS.items()) + ".")
 @click.option("-o", "--output", "out", required=True, type=click.Path(dir_okay=False),
               help="The file to write.")
 @click.option("--legacy-added-mass", is_flag=True,
@@ -17,7 +18,6 @@ from .common import guarded
 @click.option("--link-origin", nargs=3, type=float, metavar="X Y Z",
               help="Move the matrices to this point [m, Fossen axes] (default the reference "
                    "point).")
-@guarded
 def export(spec_path, kind, out, legacy_added_mass, link_origin):
     """Write the spec for a simulator, with the conversions stated in the file.
 
@@ -33,7 +33,6 @@ def export(spec_path, kind, out, legacy_added_mass, link_origin):
             raise click.UsageError("--legacy-added-mass is a gz-sim option")
         options["added_mass"] = "legacy"
     report = run(specs.load(spec_path), kind, out, **options)
+    # the report's warnings were shown once already, as warnings, while it was written
     for f in report.files:
         click.echo(f"wrote {f}", err=True)
-    for w in report.warnings:
-        click.echo(f"warning: {w}", err=True)

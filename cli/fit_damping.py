@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import click
 
-from .common import DOF_CHOICE, command_line, guarded, parse_units, write_output
+from .common import DOF_CHOICE, command_line, parse_units, write_output
 
 
 @click.command("fit-damping")
@@ -50,7 +50,6 @@ from .common import DOF_CHOICE, command_line, guarded, parse_units, write_output
               help="Create or update this spec (only its fit-damping sources).")
 @click.option("--plot", type=click.Path(dir_okay=False), help="Write a PNG plot (extra plot).")
 @click.option("-q", "--quiet", is_flag=True, help="No report on stderr.")
-@guarded
 def fit_damping(files, dof, source, format_, units, column, x_kind, model, velocity, force_sign, axes,
                 moment_point, rho, kind, window, flat_tol, drift_tol, abs_tol, scale,
                 force_unconverged, spec_rho, reference_point, reference_name, vehicle, out,

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import click
 
-from .common import guarded, parse_units
+from .common import parse_units
 
 
 @click.command("history")
@@ -21,7 +21,6 @@ from .common import guarded, parse_units
 @click.option("--time-window", nargs=2, type=float, metavar="T0 T1",
               help="Mean over this time window [s] (transient histories).")
 @click.option("--force-unconverged", is_flag=True, help="Report a value even if not converged.")
-@guarded
 def history(file, column, format_, units, window, flat_tol, drift_tol, abs_tol, scale, periods,
             time_window, force_unconverged):
     """Converged value of a monitor history (YAML on stdout; exit 1 if not converged)."""

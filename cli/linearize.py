@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import click
 
-from .common import DOF_CHOICE, guarded, parse_added_mass, write_output
+from .common import DOF_CHOICE, parse_added_mass, write_output
 
 
 @click.command("linearize")
@@ -23,7 +23,6 @@ from .common import DOF_CHOICE, guarded, parse_added_mass, write_output
               help="Write the model here (else stdout).")
 @click.option("--matlab", type=click.Path(dir_okay=False),
               help="Also write a MATLAB script with ureal parameters.")
-@guarded
 def linearize(spec_path, nu0, eta0, uncertain, added_mass, fmt, out, matlab):
     """Linear 6-DOF state space about an operating point, with its uncertainty corners."""
     from auvmodel.pipeline.core import spec as specs

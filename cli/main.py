@@ -1,7 +1,7 @@
 """The ``auvmodel`` command group.
 
 Commands are imported only when they run (or show their own help), so ``auvmodel --help``
-loads click alone — no numpy, scipy or pandas.  Exit codes: 0 success, 1 bad input, 2 usage.
+loads click alone — no numpy, scipy or pandas.  Exit codes: ``common.EXIT_CODES``.
 """
 from __future__ import annotations
 
@@ -53,6 +53,11 @@ class LazyGroup(click.Group):
             return None
         module, attr, _ = COMMANDS[name]
         return getattr(importlib.import_module(module), attr)
+
+    def invoke(self, ctx):
+        from .common import error_boundary          # the one error boundary of every command
+        with error_boundary():
+            return super().invoke(ctx)
 
     def format_commands(self, ctx, formatter):
         rows = [(name, help_) for name, (_, _, help_) in COMMANDS.items()]

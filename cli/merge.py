@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import click
 
-from .common import DOF_CHOICE, command_line, guarded, parse_weights, write_output
+from .common import DOF_CHOICE, command_line, parse_weights, write_output
 
 
 @click.command("merge")
@@ -14,7 +14,6 @@ from .common import DOF_CHOICE, command_line, guarded, parse_weights, write_outp
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
               help="Write the merged spec here (may be SPEC itself).")
 @click.option("-q", "--quiet", is_flag=True, help="No report on stderr.")
-@guarded
 def merge(spec_path, dof, weights, out, quiet):
     """Re-merge the damping sources of SPEC (nominal = weighted mean, margins = spread)."""
     from auvmodel.pipeline.core import spec as specs

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import click
 
-from .common import command_line, guarded, write_output
+from .common import command_line, write_output
 
 
 @click.command("rigid-body")
@@ -27,7 +27,6 @@ from .common import command_line, guarded, write_output
 @click.option("--g", "gravity", type=float, help="Gravity [m/s^2] (sets the spec's fluid).")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
               help="Create or update this spec (its rigid-body block only).")
-@guarded
 def rigid_body(spec_path, mass, cg, inertia, products, products_sign, about, volume, cb, rho,
                gravity, out):
     """Write the spec's rigid-body block: M_RB about the reference point, W and B."""

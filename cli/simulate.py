@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import click
 
-from .common import DOFS, guarded, parse_added_mass, parse_pairs, write_output
+from .common import DOFS, parse_added_mass, parse_pairs, write_output
 
 
 @click.command("simulate")
@@ -34,7 +34,6 @@ from .common import DOFS, guarded, parse_added_mass, parse_pairs, write_output
 @click.option("--report", type=click.Path(dir_okay=False),
               help="With --mission: the metrics as YAML (else on stderr).")
 @click.option("--plot", type=click.Path(dir_okay=False), help="PNG of the responses or paths.")
-@guarded
 def simulate(spec_paths, thrust, schedule, duration, dt, compare, mission, current,
              surge_thrust, lookahead, yaw_limit, added_mass, out, report, plot):
     """Integrate the nonlinear model: step responses from rest, or a waypoint mission.

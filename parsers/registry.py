@@ -97,4 +97,4 @@ def _load_all() -> None:
     # Importing the format modules registers them; kept here so that `import
     # auvmodel.parsers.registry` alone gives the full registry.
     from . import (decay_setup, dialects, fluent_transcript, mcc, published_fit,  # noqa: F401
-                   sweepfile, thrust, timing, tracks, wamit)
+                   sweepfile, thrust, timing, timing_events, tracks, wamit)

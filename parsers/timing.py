@@ -1,4 +1,4 @@
-"""Pool camera-timing logs: one steady-speed run per row, or one event per row.
+"""Pool camera-timing logs, one steady-speed run per row, and the :class:`TimingLog` record.
 
 Run per row (CSV with a header, columns in any order)::
 
@@ -15,17 +15,8 @@ roll/pitch/yaw] or ``laps`` (rotational DOFs: distance = 2π·laps); optional ``
 rad] and ``notes``.  A header unit (``distance (cm)``, ``thrust (lbf)``, ``t_start (ms)``)
 is converted to SI; without one the SI unit above applies.
 
-Event per row (cfd_exports.md §4.4)::
-
-    # auvmodel timing log v1
-    # video=run07.mp4 fps_nominal=25 fps_true=24.98 pool_length_m=2.50
-    # run=run07 dof=surge direction=+1 command=80
-    run_id,event,frame,note
-    run07,start_line,112,
-    run07,end_line,643,
-
-Events: ``start_line``, ``end_line``, ``lap`` (each completed lap; the run ends at the last),
-``thrust_on``.  ``# key=value`` comment lines give what the events do not: for every run,
+The other layout, one event per row, is :mod:`.timing_events`; both give a
+:class:`TimingLog`.  ``# key=value`` comment lines give what the rows do not: for every run,
 or for one run with ``run=<id>``; in the run-per-row layout they fill absent columns.
 
 The record carries everything the pipeline needs for U = distance / ((frame_end −
@@ -54,14 +45,12 @@ COLUMNS = ("run", "dof", "direction", "command", "thrust", "fps", "fps_true", "f
 ALIASES = {"run_id": "run", "note": "notes", "fps_nominal": "fps", "pool_length_m": "distance",
            "distance_m": "distance", "distance_rad": "distance", "runup_m": "runup",
            "thrust_n": "thrust", "thrust_nm": "thrust"}
-EVENTS = {"start_line": "frame_start", "start": "frame_start", "end_line": "frame_end",
-          "end": "frame_end", "lap": "lap", "thrust_on": "frame_thrust_on"}
 _QUANTITY = {"thrust": ("force", "moment"), "distance": ("length", "angle"),
              "runup": ("length", "angle"), "t_start": ("time",), "t_end": ("time",),
              "t_thrust_on": ("time",)}
 _RATE_UNITS = {"hz", "1/s", "s^-1", "frames/s", "frame/s"}
 _FREE_UNITS = {"command"}                     # kept as written (the thruster's own units)
-_VERSION = re.compile(r"(?i)^#\s*auvmodel\s+timing\s+log\s+v(\d+)\s*$")
+VERSION_LINE = re.compile(r"(?i)^#\s*auvmodel\s+timing\s+log\s+v(\d+)\s*$")
 
 Layout = Literal["run-per-row", "event-per-row"]
 
@@ -142,26 +131,28 @@ class TimingLog:
                          hint=f"the runs are {', '.join(r.run for r in self.runs)}")
 
 
-def _key(name: str) -> str:
+def column_key(name: str) -> str:
+    """The column (or ``# key=value``) name as a key of :data:`COLUMNS`, aliases resolved."""
     k = name.strip().strip('"').lower().replace(" ", "_")
     return ALIASES.get(k, k)
 
 
-def _comments(lines, path):
+def comment_metadata(lines, path):
     """Global and per-run metadata cells of the ``#`` lines; the version line is checked."""
     for i, text in enumerate(lines):
-        m = _VERSION.match(text.strip())
+        m = VERSION_LINE.match(text.strip())
         if m and m.group(1) != "1":
             raise ParseError(f"timing log version {m.group(1)} is not supported (only 1)",
                              path, i + 1, text=text, hint="write '# auvmodel timing log v1'")
-    return ex.comment_cells(lines, _key, COLUMNS, ("run", "run_id"))
+    return ex.comment_cells(lines, column_key, COLUMNS, ("run", "run_id"))
 
 
-def _column_units(heads, allowed, path, hl, row):
+def column_units(heads, allowed, path, hl, row):
+    """The keys of the header cells and the SI factor of each header unit, by column index."""
     keys, units = [], {}
     for j, head in enumerate(heads):
         name, unit_text = ex.header_unit(head)
-        key = _key(name)
+        key = column_key(name)
         if key not in allowed:
             raise ParseError(f"unknown column '{head}'", path, hl, text=row,
                              hint=f"the columns are {', '.join(allowed)}")
@@ -183,7 +174,8 @@ def _column_units(heads, allowed, path, hl, row):
     return keys, units
 
 
-def _need(have: set, path: str, line: int, row: str, run: str | None = None) -> None:
+def require(have: set, path: str, line: int, row: str, run: str | None = None) -> None:
+    """Refuse a log (or, with ``run``, one run) that lacks a value every run needs."""
     groups = [("run",), ("dof",), ("direction",), ("command", "thrust"), ("distance", "laps")]
     if run is None:
         groups += [("frame_start", "t_start"), ("frame_end", "t_end")]
@@ -199,14 +191,14 @@ def _need(have: set, path: str, line: int, row: str, run: str | None = None) -> 
                                   "for every run) above the header")
 
 
-def read_timing_log(path: str | Path, **_ignored) -> TimingLog:
+def read_timing_log(path: str | Path) -> TimingLog:
     """Read a run-per-row camera-timing log (see the module docstring)."""
     path = str(path)
     lines = ex.file_lines(path)
     h, sep, heads = ex.header(lines, path, "run,dof,direction,command,fps,frame_start,...")
-    glob, per_run, meta = _comments(lines, path)
-    keys, units = _column_units(heads, COLUMNS, path, h + 1, lines[h])
-    _need(set(keys) | set(glob), path, h + 1, lines[h])
+    glob, per_run, meta = comment_metadata(lines, path)
+    keys, units = column_units(heads, COLUMNS, path, h + 1, lines[h])
+    require(set(keys) | set(glob), path, h + 1, lines[h])
     runs = []
     for lineno, text, fields in ex.data_rows(lines, h + 1, sep, len(keys), path):
         cells = dict(glob)
@@ -214,67 +206,12 @@ def read_timing_log(path: str | Path, **_ignored) -> TimingLog:
                      else {})
         for j, (key, value) in enumerate(zip(keys, fields)):
             cells[key] = ex.Cell(value, lineno, text, heads[j], units.get(j))
-        runs.append(_build_run(cells, path, lineno, text))
-    return _log(path, "timing-log", "run-per-row", runs, h + 1, meta)
+        runs.append(build_run(cells, path, lineno, text))
+    return log_of_runs(path, "timing-log", "run-per-row", runs, h + 1, meta)
 
 
-def read_timing_events(path: str | Path, **_ignored) -> TimingLog:
-    """Read an event-per-row camera-timing log (cfd_exports.md §4.4)."""
-    path = str(path)
-    lines = ex.file_lines(path)
-    h, sep, heads = ex.header(lines, path, "run_id,event,frame,note")
-    glob, per_run, meta = _comments(lines, path)
-    keys, _ = _column_units(heads, ("run", "event", "frame", "notes"), path, h + 1, lines[h])
-    if not {"run", "event", "frame"} <= set(keys):
-        raise ParseError("an event log needs the columns run_id, event, frame", path, h + 1,
-                         text=lines[h], hint="write the header 'run_id,event,frame,note'")
-    events: dict[str, list] = {}
-    for lineno, text, fields in ex.data_rows(lines, h + 1, sep, len(keys), path):
-        row = dict(zip(keys, (f.strip() for f in fields)))
-        kind = row["event"].lower()
-        if kind not in EVENTS:
-            raise ParseError(f"unknown event '{row['event']}'", path, lineno, text=text,
-                             hint=f"use one of {', '.join(EVENTS)}")
-        events.setdefault(row["run"], []).append((EVENTS[kind], row, lineno, text))
-    runs = []
-    for run, evs in events.items():
-        first = evs[0]
-        cells = dict(glob)
-        cells.update(per_run.get(run, {}))
-        cells["run"] = ex.Cell(run, first[2], first[3], "run_id")
-        laps, notes = [], []
-        for key, row, lineno, text in evs:
-            if row.get("notes"):
-                notes.append(row["notes"])
-            if key == "lap":
-                laps.append(ex.Cell(row["frame"], lineno, text, "frame"))
-                continue
-            if key in cells and cells[key].column == "frame":
-                raise ParseError(f"run '{run}' has a second {row['event']} event", path,
-                                 lineno, text=text, hint=f"the first is on line "
-                                                         f"{cells[key].line}; delete one")
-            cells[key] = ex.Cell(row["frame"], lineno, text, "frame")
-        if laps:
-            if "frame_end" in cells and cells["frame_end"].column == "frame":
-                raise ParseError(f"run '{run}' has both an end_line and lap events", path,
-                                 laps[0].line, text=laps[0].row,
-                                 hint="a run ends at the end line or after its laps")
-            cells["frame_end"] = laps[-1]
-            cells["laps"] = ex.Cell(str(len(laps)), laps[-1].line, laps[-1].row, "lap")
-            cells.setdefault("dof", ex.Cell("yaw", first[2], first[3], "lap"))
-            cells.pop("distance", None)
-        for key, event in (("frame_start", "start_line"), ("frame_end", "end_line or lap")):
-            if key not in cells:
-                raise ParseError(f"run '{run}' has no {event} event", path, evs[-1][2],
-                                 text=evs[-1][3], hint="log the frame of each mark crossing")
-        if notes:
-            cells["notes"] = ex.Cell("; ".join(notes), first[2], first[3], "note")
-        _need(set(cells), path, first[2], first[3], run)
-        runs.append(_build_run(cells, path, first[2], first[3]))
-    return _log(path, "timing-events", "event-per-row", runs, h + 1, meta)
-
-
-def _log(path, fmt, layout, runs, header_line, meta) -> TimingLog:
+def log_of_runs(path, fmt, layout, runs, header_line, meta) -> TimingLog:
+    """The log of ``runs``: at least one, each name once."""
     if not runs:
         raise ParseError("the header has no runs below it", path, header_line + 1,
                          hint="add one row per run")
@@ -287,7 +224,8 @@ def _log(path, fmt, layout, runs, header_line, meta) -> TimingLog:
     return TimingLog(path, fmt, layout, tuple(runs), header_line, meta)
 
 
-def _build_run(cells: dict[str, ex.Cell], path: str, line: int, row: str) -> TimingRun:
+def build_run(cells: dict[str, ex.Cell], path: str, line: int, row: str) -> TimingRun:
+    """One run from its cells (row, events, ``#`` lines), checked and converted to SI."""
     def has(key):
         return key in cells and cells[key].text.strip() != ""
 
@@ -395,30 +333,20 @@ def _build_run(cells: dict[str, ex.Cell], path: str, line: int, row: str) -> Tim
     return TimingRun(**out)
 
 
-def _head_keys(lines: list[str]) -> set[str]:
+def head_keys(lines: list[str]) -> set[str]:
+    """The column keys of the first content line, for the sniffers."""
     h = ex.first_content(lines)
     if h < 0:
         return set()
-    return {_key(ex.header_unit(f)[0]) for f in
+    return {column_key(ex.header_unit(f)[0]) for f in
             ex.split_fields(lines[h], ex.sniff_sep(lines[h]))}
 
 
 def _sniff_runs(lines: list[str]) -> float:
-    keys = _head_keys(lines)
+    keys = head_keys(lines)
     return 0.9 if {"run", "dof"} <= keys and keys & {"frame_start", "t_start"} else 0.0
-
-
-def _sniff_events(lines: list[str]) -> float:
-    keys = _head_keys(lines)
-    versioned = any(_VERSION.match(x.strip()) for x in lines[:20])
-    if {"run", "event", "frame"} <= keys:
-        return 1.0 if versioned else 0.9
-    return 0.5 if versioned else 0.0
 
 
 register_format("timing-log", (".csv",), read_timing_log, _sniff_runs,
                 description="pool camera-timing log, one run per row (frames or seconds)",
                 family="timing-log")
-register_format("timing-events", (".csv",), read_timing_events, _sniff_events,
-                description="pool camera-timing log, one event per row "
-                            "('# auvmodel timing log v1')", family="timing-log")

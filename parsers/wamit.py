@@ -19,11 +19,11 @@ from typing import Literal, Sequence
 import numpy as np
 
 from .errors import ConventionError, ParseError
-from .matrix import (NONDIMENSIONAL, PER_INFINITE_FREQUENCY, PER_ZERO_FREQUENCY, Block,
-                     HydroCoefficients)
+from .matrix import NONDIMENSIONAL, PER_INFINITE_FREQUENCY, PER_ZERO_FREQUENCY
 from .registry import register_format
 from .table import parse_number
 from .textfile import numbered_lines, read_text
+from .wamit_records import Block, HydroCoefficients
 
 Column1 = Literal["period", "frequency"]
 Limit = Literal["zero", "infinite"]
@@ -195,7 +195,7 @@ def read_wamit_1(path: str | Path, *, rho: float | None = None, length: float | 
     Returns
     -------
     HydroCoefficients
-        SI coefficients (:meth:`~.matrix.HydroCoefficients.dimensional`): A = rho L^k Abar,
+        SI coefficients (:meth:`~.wamit_records.HydroCoefficients.dimensional`): A = rho L^k Abar,
         B = rho omega L^k Bbar (WAMIT manual Ch. 3), in WAMIT's axes about XBODY.
     """
     path = str(path)

@@ -10,9 +10,10 @@ import math
 
 import numpy as np
 
-from .matrix import NONDIMENSIONAL, Block, HydroCoefficients
+from .matrix import NONDIMENSIONAL
 from .table import parse_number
 from .textfile import head_lines
+from .wamit_records import Block, HydroCoefficients
 
 
 def _header_lines(path: str) -> tuple[int, str | None]:

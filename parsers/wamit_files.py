@@ -12,10 +12,11 @@ import numpy as np
 
 from .errors import ConventionError, ParseError
 from .matrix import (HYDROSTATIC_RESTORING, NONDIMENSIONAL, SI, WAMIT_ORIGIN, WAMIT_ZUP,
-                     Matrix6, PanelMesh, WamitRun, check_positive, scale)
+                     Matrix6, check_positive, scale)
 from .registry import register_format
 from .table import parse_number
 from .textfile import numbered_lines, read_text
+from .wamit_records import PanelMesh, WamitRun
 from .wamit_common import (_INT, _NUMS, NUM, _index, _number,  # noqa: F401
                            _rows_after_header, unit_of_gravity)
 

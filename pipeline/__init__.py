@@ -14,3 +14,18 @@ lower layer, never sideways or up (``tests/test_layers.py`` holds the rule)::
 Below all of them, ``auvmodel.parsers`` turns bytes into typed SI records; above them,
 ``auvmodel.cli`` turns argv into one pipeline call and an exit code.
 """
+
+# The Python API (``pipeline/api.py``), imported on first use: ``import auvmodel.pipeline``
+# stays free of numpy, so ``auvmodel --help`` stays light.
+_API = ("load_vehicle", "VehicleModel", "LinearModel")
+
+
+def __getattr__(name: str):
+    if name in _API:
+        from importlib import import_module
+        return getattr(import_module("auvmodel.pipeline.api"), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_API})

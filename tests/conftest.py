@@ -38,6 +38,21 @@ def corpus_tracking() -> Path:
     return corpus_folder("tracking")
 
 
+@pytest.fixture(scope="session")
+def ciscrea_build(tmp_path_factory):
+    """`auvmodel build fixtures/ciscrea/manifest.yaml`, run once per session for the tests
+    that only read its outputs: (output folder, the spec as loaded YAML, the click result).
+    Tests must not write into the folder or change the spec."""
+    import yaml
+    from click.testing import CliRunner
+
+    from auvmodel.cli.main import cli
+    out = tmp_path_factory.mktemp("ciscrea-build")
+    res = CliRunner().invoke(cli, ["build", str(CISCREA / "manifest.yaml"), "--outdir", str(out)])
+    assert res.exit_code == 0, res.stderr
+    return out, yaml.safe_load((out / "CISCREA.yaml").read_text()), res
+
+
 def decoupled_spec(second_source: bool = True) -> dict:
     """A test vehicle with its CG and CB at the reference point and W = B: every DOF
     decoupled.  Damping from a "cfd" source and, unless asked not to, an "exp" source (so
@@ -53,13 +68,13 @@ def decoupled_spec(second_source: bool = True) -> dict:
         sources = [("cfd", lin, quad)] + ([("exp", lin * 1.2, quad * 0.9)] if second_source
                                           else [])
         for name, a, b in sources:
-            specs.put_damping_source(spec, dof, name, {
+            spec = specs.put_damping_source(spec, dof, name, {
                 "symmetric": {"linear": a, "quadratic": b, "half_difference": [0.0, 0.0],
                               "speed_range": [0.0, 1.0],
                               "ci95": {"linear": None, "quadratic": None}},
                 "rho": None}, "fit-damping")
         damping_merge.remerge(spec, dof)
-    put_rigid_body(spec, "test", mass=15.5, r_g=(0, 0, 0), moments=(0.28, 0.34, 0.3578),
+    spec = put_rigid_body(spec, "test", mass=15.5, r_g=(0, 0, 0), moments=(0.28, 0.34, 0.3578),
                    volume=15.5 / 1000.0, r_b=(0, 0, 0))
     spec["added_mass"] = {"matrix": np.diag([12.0, 20.3, 67.1, 0.385, 0.791, 0.138]).tolist()}
     return spec

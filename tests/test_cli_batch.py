@@ -21,7 +21,7 @@ def variants(folder, n=50, broken=17):
         (folder / f"v{k:02d}.yaml").write_text(
             f"auvmodel_manifest: 1\nname: variant{k}\nfluid: {{rho: {1000 + k}.0}}\n"
             f"damping:\n  - {{file: {table}}}\n"
-            f"gates: {{max_margin_percent: 50}}\n")
+            f"gates: {{max_margin_percent: 50}}\nplots: false\n")
     return folder
 
 
@@ -57,10 +57,9 @@ def test_diff_passes_within_and_fails_beyond_the_tolerance(tmp_path):
     assert drift.exit_code == 4 and "damping.surge.nominal.quadratic" in drift.stdout
 
 
-def test_export_command_and_refusal(tmp_path):
+def test_export_command_and_refusal(tmp_path, ciscrea_build):
     import scipy.io
-    out = tmp_path / "b"
-    res = CliRunner().invoke(cli, ["build", str(CISCREA / "manifest.yaml"), "--outdir", str(out)])
+    out, _, res = ciscrea_build            # fixtures/ciscrea/manifest.yaml, built once (conftest)
     assert res.exit_code == 0, res.stderr
     for name in ("CISCREA.sdf", "CISCREA_uuv.urdf.xacro", "CISCREA.mat", "CISCREA.json"):
         assert (out / name).exists(), name

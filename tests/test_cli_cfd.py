@@ -21,8 +21,8 @@ def test_mesh_study_command_reports_table4_and_warns():
     assert block["richardson"]["observed_order"] == pytest.approx(6.8, abs=0.05)
     assert block["richardson_cells"]["observed_order"] == pytest.approx(6.6, abs=0.05)
     rng = block["converged_range"]
-    assert round(rng["max_deviation_from_selected_percent"], 1) == 2.8
-    assert round(rng["max_deviation_from_finest_percent"], 1) == 2.9
+    assert rng["max_deviation_from_selected_percent"] == pytest.approx(2.8, abs=5e-2)
+    assert rng["max_deviation_from_finest_percent"] == pytest.approx(2.9, abs=5e-2)
     assert "above 1.5 x the formal order" in res.stderr and "below 1.3" in res.stderr
 
 
@@ -51,7 +51,8 @@ def test_sweep_command_goldens():
                                    "--order", "3", "--quantity", "drag_x"])
     assert t11.exit_code == 0, t11.stderr
     q = yaml.safe_load(t11.stdout)["quantities"]["drag_x"]
-    assert round(q["optimum"]["parameter"], 1) == 27.5 and not q["optimum"]["at_boundary"]
+    assert q["optimum"]["parameter"] == pytest.approx(27.5, abs=5e-2)
+    assert not q["optimum"]["at_boundary"]
     t13 = CliRunner().invoke(cli, ["cfd", "sweep", str(SWEEPS / "table13_convex_parameter2.csv"),
                                    "--order", "3"])
     assert t13.exit_code == 0, t13.stderr
@@ -61,8 +62,8 @@ def test_sweep_command_goldens():
                                    "--change", "--order", "none"])
     assert t15.exit_code == 0, t15.stderr
     qs = yaml.safe_load(t15.stdout)["quantities"]
-    assert round(qs["drag_x"]["change"]["reduction_percent"], 3) == 18.338
-    assert round(qs["drag_z"]["change"]["reduction_percent"], 3) == 32.083
+    assert qs["drag_x"]["change"]["reduction_percent"] == pytest.approx(18.338, abs=5e-4)
+    assert qs["drag_z"]["change"]["reduction_percent"] == pytest.approx(32.083, abs=5e-4)
     bad = CliRunner().invoke(cli, ["cfd", "sweep", str(SWEEPS / "table11_parameter1.csv"),
                                    "--order", "x"])
     assert bad.exit_code == 2
@@ -111,7 +112,7 @@ def test_setup_command_ciscrea_reynolds_and_warning():
     res = CliRunner().invoke(cli, ["cfd", "setup", "--length", "0.525", "--speed", "1"])
     assert res.exit_code == 0, res.stderr
     block = yaml.safe_load(res.stdout)
-    assert round(block["speeds"][0]["reynolds"] / 1e5, 2) == 4.42
+    assert block["speeds"][0]["reynolds"] / 1e5 == pytest.approx(4.42, abs=5e-3)
     assert "transition" in res.stderr
     bad = CliRunner().invoke(cli, ["cfd", "setup", "--length", "0", "--speed", "1"])
     assert bad.exit_code == 1

@@ -16,7 +16,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from numpy.testing import assert_allclose, assert_array_equal
 
-from auvmodel.parsers import decay_setup, registry, thrust, timing, tracks
+from auvmodel.parsers import decay_setup, registry, thrust, timing, timing_events, tracks
 from auvmodel.parsers.errors import AuvModelError, ParseError, UnitError
 from auvmodel.parsers.thrust import ThrustTable
 from auvmodel.parsers.timing import TimingLog
@@ -360,14 +360,14 @@ def test_bad_event_logs(tmp_path, events, line, words, dof):
             f"pool_length_m=2{' dof=' + dof if dof else ''}\nrun_id,event,frame,note\n")
     path = write(tmp_path, "e.csv", text + events)
     with pytest.raises(ParseError, match=words) as err:
-        timing.read_timing_events(path)
+        timing_events.read_timing_events(path)
     assert (err.value.path, err.value.line) == (str(path), line)
 
 
 def test_event_log_version_is_checked(tmp_path):
     path = write(tmp_path, "e.csv", "# auvmodel timing log v2\nrun_id,event,frame\n")
     with pytest.raises(ParseError, match="version 2 is not supported") as err:
-        timing.read_timing_events(path)
+        timing_events.read_timing_events(path)
     assert err.value.line == 1
 
 

@@ -15,8 +15,8 @@ from auvmodel.parsers.errors import ConventionError, ParseError
 from auvmodel.parsers.matrix import (
     ADDED_MASS, FOSSEN_BODY, HYDROSTATIC_RESTORING, NONDIMENSIONAL, PER_INFINITE_FREQUENCY,
     PER_ZERO_FREQUENCY, RADIATION_DAMPING, SCALING, SI, SIGN_POSITIVE, WAMIT_ORIGIN,
-    WAMIT_TO_FOSSEN, WAMIT_ZUP, Block, HydroCoefficients, Matrix6, PanelMesh, WamitRun,
-    dof_labels, exponents, scale, si_units)
+    WAMIT_TO_FOSSEN, WAMIT_ZUP, Matrix6, dof_labels, exponents, scale, si_units)
+from auvmodel.parsers.wamit_records import Block, HydroCoefficients, PanelMesh, WamitRun
 
 ADDED_MASS_FORMATS = {n: f for n, f in registry.formats().items()
                       if f.reader.__module__ in (mcc.__name__, wamit.__name__,

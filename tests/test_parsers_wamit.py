@@ -18,7 +18,8 @@ from auvmodel.parsers import wamit_files, registry, wamit
 from auvmodel.parsers.errors import ConventionError, ParseError
 from auvmodel.parsers.matrix import (
     ADDED_MASS, HYDROSTATIC_RESTORING, NONDIMENSIONAL, SI, WAMIT_ORIGIN, WAMIT_TO_FOSSEN,
-    WAMIT_ZUP, HydroCoefficients)
+    WAMIT_ZUP)
+from auvmodel.parsers.wamit_records import HydroCoefficients
 from auvmodel.parsers.textfile import head_lines
 
 from conftest import BAD, CORPUS, FIXTURES
@@ -196,7 +197,7 @@ def test_ciscrea_eq12_diagonal_exactly_and_whole_after_t_a_t():
     for at in ("zero", "infinite"):
         ma = c.added_mass(at)
         assert (ma.frame, ma.reference_point, ma.units) == (WAMIT_ZUP, WAMIT_ORIGIN, SI)
-        assert_array_equal(np.round(np.diag(ma.values), 3), np.diag(MA1))   # as printed
+        assert_allclose(np.diag(ma.values), np.diag(MA1), rtol=0, atol=5e-4)   # as printed
         assert_allclose(np.diag(ma.values), np.diag(MA1), rtol=1e-13)
         assert_allclose(T @ ma.values @ T, MA1, rtol=1e-13, atol=1e-15)     # eq. 12 entire
     assert c.header.startswith("WAMIT-style numeric output")

@@ -85,7 +85,8 @@ def test_c_a_is_the_negative_of_the_printed_matrix():
 def test_similitude_goldens():
     m = np.diag([21.1403, 1.0, 1.0, 3.6191, 1.0, 1.0])
     half = mc.scale(m, 0.5)
-    assert round(half[0, 0], 4) == 2.6425 and round(half[3, 3], 4) == 0.1131
+    assert half[0, 0] == pytest.approx(2.6425, abs=5e-5)
+    assert half[3, 3] == pytest.approx(0.1131, abs=5e-5)
     back = mc.scale(half, 2.0)
     np.testing.assert_allclose(back, m)
     sea = mc.scale(m, 1.0, rho_from=998.0, rho_to=1025.0)

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import pytest
-import yaml
 from click.testing import CliRunner
 
 from auvmodel.cli.main import cli
@@ -14,12 +13,9 @@ from conftest import CISCREA
 MANIFEST = CISCREA / "manifest.yaml"
 
 
-@pytest.fixture(scope="module")
-def built(tmp_path_factory):
-    out = tmp_path_factory.mktemp("build")
-    res = CliRunner().invoke(cli, ["build", str(MANIFEST), "--outdir", str(out)])
-    assert res.exit_code == 0, res.stderr
-    return out, yaml.safe_load((out / "CISCREA.yaml").read_text()), res
+@pytest.fixture
+def built(ciscrea_build):
+    return ciscrea_build            # one build of MANIFEST per session (conftest)
 
 
 def test_damping_goldens(built):
@@ -31,7 +27,7 @@ def test_damping_goldens(built):
     heave = d["heave"]["sources"]["starccm"]["directions"]["positive"]
     assert heave["linear"]["state"] == "dropped"
     # Table 9: the mean of the pool experiment (refitted from the synthetic log) and the CFX fit
-    assert round(d["surge"]["nominal"]["linear"], 3) == 5.379
+    assert d["surge"]["nominal"]["linear"] == pytest.approx(5.379, abs=5e-4)
     assert d["surge"]["nominal"]["quadratic"] == pytest.approx(25.0, rel=1e-5)
     pool = d["surge"]["sources"]["pool-experiment"]["directions"]["positive"]
     assert pool["quadratic"]["value"] == pytest.approx(21.4, rel=1e-5)
@@ -47,7 +43,7 @@ def test_compensator_rigid_body_and_added_mass(built):
     _, spec, _ = built
     c = spec["compensator"]["yaw"]
     assert c["delta"]["range"] == pytest.approx([0.0197, 0.4265])
-    assert round(c["margins"]["compensated"]["percent"], 1) == 23.7
+    assert c["margins"]["compensated"]["percent"] == pytest.approx(23.7, abs=5e-2)
     assert c["limits"]["steady_thrust_at_range_end"] == pytest.approx(4.0776)
     assert spec["rigid_body"]["mass_matrix"][0][0] == pytest.approx(15.643)
     assert spec["rigid_body"]["inertia_about_reference"][0][2] == pytest.approx(0.0029)
@@ -74,6 +70,7 @@ def test_report_and_plot(built):
 
 def test_gate_failure_exits_3_and_manifest_errors_name_the_line(tmp_path):
     text = MANIFEST.read_text().replace("max_margin_percent: 200", "max_margin_percent: 10")
+    text += "plots: false\n"                            # the gate is all this build checks
     strict = CISCREA / "manifest-strict.tmp.yaml"
     strict.write_text(text)
     try:

@@ -50,8 +50,8 @@ def test_table4_converged_range_within_2_8_of_selected_2_9_of_finest(table4):
     assert b["reference_line"] == 3
     assert b["max_deviation_from_selected_percent"] == pytest.approx(2.7706, abs=1e-4)
     assert b["max_deviation_from_finest_percent"] == pytest.approx(2.9151, abs=1e-4)
-    assert round(b["max_deviation_from_selected_percent"], 1) == 2.8
-    assert round(b["max_deviation_from_finest_percent"], 1) == 2.9
+    assert b["max_deviation_from_selected_percent"] == pytest.approx(2.8, abs=5e-2)
+    assert b["max_deviation_from_finest_percent"] == pytest.approx(2.9, abs=5e-2)
 
 
 def test_table4_successive_changes_and_coarse_meshes_non_monotonic(table4):

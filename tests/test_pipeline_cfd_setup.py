@@ -19,7 +19,7 @@ def test_ciscrea_seawater_default_temperature_reynolds_and_warning():
         r = cs.cfd_setup(0.525, 1.0)
     assert r.temperature == 15.0 and r.nu == pytest.approx(1.18831e-6)
     p = r.points[0]
-    assert f"{p.reynolds:.3g}" == "4.42e+05"
+    assert p.reynolds == pytest.approx(4.42e5, abs=5e2)            # printed 4.42e+05
     assert p.reynolds == pytest.approx(0.525 / 1.18831e-6)
     assert p.regime.startswith("transition")
     block = r.as_block()

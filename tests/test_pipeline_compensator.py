@@ -20,21 +20,22 @@ def test_table11_golden():
     c = design("yaw", NOMINAL, MODEL, (-4, 4), d_la=1.8)
     assert c.delta_range == pytest.approx((0.0197, 0.4265))      # one-sided, not ±0.4265
     assert c.delta_bound == pytest.approx(0.4265)
-    assert round(c.margin_percent, 1) == 23.7
+    assert c.margin_percent == pytest.approx(23.7, abs=5e-2)
     assert (1.8 - c.delta_bound, 1.8 + c.delta_bound) == pytest.approx((1.3735, 2.2265))
-    assert round(c.recentred_nominal, 4) == 2.0231 and round(c.recentred_half_width, 4) == 0.2034
-    assert round(c.recentred_margin_percent, 1) == 10.1
-    assert round(c.absorbed_margin_percent, 1) == 96.0
+    assert c.recentred_nominal == pytest.approx(2.0231, abs=5e-5)
+    assert c.recentred_half_width == pytest.approx(0.2034, abs=5e-5)
+    assert c.recentred_margin_percent == pytest.approx(10.1, abs=5e-2)
+    assert c.absorbed_margin_percent == pytest.approx(96.0, abs=5e-2)
     assert c.limits is None
 
 
 def test_limits_golden():
     c = design("yaw", NOMINAL, MODEL, (-4, 4), d_la=1.8, tau_max=6)
     lim = c.limits
-    assert round(lim.compensation_max_d_la, 3) == 2.093
+    assert lim.compensation_max_d_la == pytest.approx(2.093, abs=5e-4)
     assert lim.reach_nominal_max_d_la == pytest.approx(1.5)
-    assert round(lim.reach_worst_max_d_la, 2) == 1.07
-    assert round(lim.steady_thrust_at_max, 2) == 4.08
+    assert lim.reach_worst_max_d_la == pytest.approx(1.07, abs=5e-3)
+    assert lim.steady_thrust_at_max == pytest.approx(4.08, abs=5e-3)
     # Table 10's "select 1.2" meets every criterion; Table 11's 1.8 misses both reach ones
     assert len(lim.violations) == 2
     ok = design("yaw", NOMINAL, MODEL, (-4, 4), d_la=1.2, tau_max=6).limits
@@ -79,7 +80,7 @@ def test_cli_golden_and_refusal(tmp_path):
     assert res.exit_code == 0, res.stderr
     block = yaml.safe_load(res.stdout)["compensator"]["yaw"]
     assert block["delta"]["range"] == pytest.approx([0.0197, 0.4265])
-    assert round(block["margins"]["compensated"]["percent"], 1) == 23.7
+    assert block["margins"]["compensated"]["percent"] == pytest.approx(23.7, abs=5e-2)
     assert "23.7 %" in res.stderr and "10.1 %" in res.stderr
     out = tmp_path / "spec.yaml"
     refused = CliRunner().invoke(cli, ["compensate", *PAPER, "--target-linear", "1.8",
@@ -89,7 +90,7 @@ def test_cli_golden_and_refusal(tmp_path):
                                     "--limit", "6", "--warn-limits", "-o", str(out)])
     assert kept.exit_code == 0 and "warning:" in kept.stderr
     lim = yaml.safe_load(out.read_text())["compensator"]["yaw"]["limits"]
-    assert round(lim["max_d_la"]["compensation_torque"], 3) == 2.093
+    assert lim["max_d_la"]["compensation_torque"] == pytest.approx(2.093, abs=5e-4)
 
 
 def test_cli_with_a_spec_and_bad_input(tmp_path):

@@ -19,7 +19,8 @@ from auvmodel.parsers.decay_setup import DecayModel, DecayScale, DecaySetup, Rod
 from auvmodel.parsers.errors import AuvModelError, FitError
 from auvmodel.parsers.tracks import Track
 from auvmodel.pipeline.experiments import decay
-from auvmodel.pipeline.experiments.decay_fit import RunValues, summarize_runs
+from auvmodel.pipeline.experiments import decay_runs
+from auvmodel.pipeline.experiments.decay_runs import RunValues, summarize_runs
 
 DECAY = Path(__file__).resolve().parent.parent / "fixtures" / "decay"
 G = decay.G_STANDARD
@@ -180,7 +181,7 @@ def test_surge_fixture_end_to_end():
     assert run.added_mass.value == pytest.approx(0.373, rel=0.03)
     assert run.damping_linear.value == pytest.approx(0.682, rel=0.03)
     assert run.damping_quadratic.ci95[0] < 0 < run.damping_quadratic.ci95[1]   # linear decay
-    block = decay.analyse_runs([run], ratio=2.0).as_block()
+    block = decay_runs.analyse_runs([run], ratio=2.0).as_block()
     for key in ("kind", "dof", "added_mass", "damping_linear", "damping_quadratic", "rms",
                 "period", "zeta", "coupling", "runs", "per_amplitude", "scaled", "inputs"):
         assert key in block, key
@@ -214,19 +215,19 @@ def test_yaw_fixture_end_to_end():
 # --- seed 002 -------------------------------------------------------------------------------
 
 def test_seed002_table9():
-    rows = {r.dof: r for r in decay.seed002_table9()}
+    rows = {r.dof: r for r in decay_runs.seed002_table9()}
     assert rows["surge"].full_scale == pytest.approx(21.48, abs=0.005)      # printed 21.480
-    assert {d: round(r.percent) for d, r in rows.items()} == {
-        "surge": 2, "sway": 6, "heave": 19, "yaw": 30}
+    assert {d: r.percent for d, r in rows.items()} == pytest.approx({
+        "surge": 2, "sway": 6, "heave": 19, "yaw": 30}, abs=0.5)
     assert rows["yaw"].exponent == 5 and rows["yaw"].full_scale == pytest.approx(3.292, 1e-3)
     assert "677" in rows["yaw"].note and "R³" in rows["yaw"].note
-    paper = {r.dof: r for r in decay.seed002_table9(yaw_exponent=3)}
-    assert round(paper["yaw"].percent) == 677 and paper["yaw"].full_scale == pytest.approx(
-        0.2963, abs=1e-4)                                                   # printed 0.2960
+    paper = {r.dof: r for r in decay_runs.seed002_table9(yaw_exponent=3)}
+    assert paper["yaw"].percent == pytest.approx(677, abs=0.5)
+    assert paper["yaw"].full_scale == pytest.approx(0.2963, abs=1e-4)      # printed 0.2960
     assert all(r.percent == pytest.approx(r.paper_percent, abs=0.5) for r in paper.values())
     # the printed R = 3.33 does not give the printed 677 %: the numbers use 10/3
-    printed = {r.dof: r for r in decay.seed002_table9(yaw_exponent=3, ratio=3.33)}
-    assert round(printed["yaw"].percent) == 680
+    printed = {r.dof: r for r in decay_runs.seed002_table9(yaw_exponent=3, ratio=3.33)}
+    assert printed["yaw"].percent == pytest.approx(680, abs=0.5)
 
 
 TABLE_8 = {  # seed 002 Tables 8a, 8c: (max speed, added mass, RMS error) per run
@@ -250,8 +251,9 @@ def test_seed002_table8_selection_rule(dof, selected, all_mean):
         paper = summarize_runs(runs, select="lowest-error")
     assert paper["nominal"]["mean"] == pytest.approx(selected, abs=1e-4)   # the paper's Avg
     if dof == "heave":                                        # 3.07 at 0.35 m/s, 5.19 at 0.55
-        means = {round(g["group_value"], 2): g["mean"] for g in plain["per_amplitude"]}
-        assert (means[0.35], means[0.55]) == pytest.approx((3.0692, 5.1863), abs=1e-4)
+        groups = sorted((g["group_value"], g["mean"]) for g in plain["per_amplitude"])
+        assert [v for v, _ in groups] == pytest.approx([0.35, 0.50, 0.55], abs=5e-3)
+        assert (groups[0][1], groups[-1][1]) == pytest.approx((3.0692, 5.1863), abs=1e-4)
         assert paper["nominal"]["differs_from_all_runs_percent"] == pytest.approx(-29.8,
                                                                                   abs=0.1)
 
@@ -260,7 +262,7 @@ def test_several_runs_groups_trend_and_scale_up():
     setup = pendulum_setup()
     runs = [fit(setup, synthetic_track(setup, 12.0, theta0=a, seed=s))
             for a in (0.1, 0.2, 0.3) for s in (0, 1)]
-    a = decay.analyse_runs(runs, ratio=10 / 3, rho_full=1025.0, panel_value=12.0)
+    a = decay_runs.analyse_runs(runs, ratio=10 / 3, rho_full=1025.0, panel_value=12.0)
     block = a.as_block()
     assert len(block["per_amplitude"]) == 3 and all(g["n"] == 2 for g in
                                                     block["per_amplitude"])
@@ -295,9 +297,9 @@ def test_coupling_subtracted_and_tank_warning():
 
 
 def test_scale_added_mass_exponents():
-    assert decay.scale_added_mass(2.6425, "surge", 2.0) == pytest.approx(21.14)   # R³
-    assert decay.scale_added_mass(0.1131, "roll", 2.0) == pytest.approx(3.6192)   # R⁵
-    assert decay.scale_added_mass(1.0, "heave", 2.0, 998.0, 1025.0) == pytest.approx(
+    assert decay_runs.scale_added_mass(2.6425, "surge", 2.0) == pytest.approx(21.14)   # R³
+    assert decay_runs.scale_added_mass(0.1131, "roll", 2.0) == pytest.approx(3.6192)   # R⁵
+    assert decay_runs.scale_added_mass(1.0, "heave", 2.0, 998.0, 1025.0) == pytest.approx(
         8 * 1025 / 998)
 
 

@@ -27,7 +27,7 @@ def test_table11_cubic_minimum_at_27_5_degrees():
     assert q.fit.order == 3 and q.fit.chosen_by == "given"
     assert q.fit.coefficients == pytest.approx([247.8404, -0.58798, -0.283535, 0.00712586],
                                                rel=1e-4)
-    assert round(q.optimum.parameter, 1) == 27.5
+    assert q.optimum.parameter == pytest.approx(27.5, abs=5e-2)
     assert q.optimum.parameter == pytest.approx(27.5256, abs=1e-3)
     assert q.optimum.bracket == (27.0, 28.0)
     assert not q.optimum.at_boundary
@@ -66,8 +66,8 @@ def test_table13_raw_best_290_mm():
 def test_table15_percent_change():
     r = design_sweep(T15, order=None, change=True)
     x, z = r.quantity("drag_x").change, r.quantity("drag_z").change
-    assert round(x.reduction_percent, 3) == 18.338
-    assert round(z.reduction_percent, 3) == 32.083
+    assert x.reduction_percent == pytest.approx(18.338, abs=5e-4)
+    assert z.reduction_percent == pytest.approx(32.083, abs=5e-4)
     assert x.change_percent == pytest.approx(-18.3377, abs=1e-4)
     assert (x.baseline, x.final) == (338.0139, 276.0298)
     block = r.as_block()

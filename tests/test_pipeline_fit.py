@@ -35,17 +35,23 @@ def _table7_fits():
                 for dof in ("surge", "sway", "heave")}
 
 
+def _as_printed(printed: float):
+    """Equal to ``printed`` to its last printed digit (half a unit of that digit)."""
+    decimals = len(str(printed).split(".")[1])
+    return pytest.approx(printed, abs=0.5 * 10.0 ** -decimals)
+
+
 @pytest.mark.parametrize("dof", ["surge", "sway", "heave"])
 def test_table7_reproduces_table8_to_printed_digits(dof):
     d = _table7_fits()[dof].directions[0]
     lin, quad, rmse = TABLE8[dof]
-    assert round(d.quadratic.value, 2) == quad
-    assert round(d.rmse, len(str(rmse).split(".")[1])) == rmse
+    assert d.quadratic.value == pytest.approx(quad, abs=5e-3)
+    assert d.rmse == _as_printed(rmse)
     if lin is None:
         assert d.linear.state == "dropped" and d.linear.value == 0.0
         assert d.linear.ci95 is None and d.p == 1
     else:
-        assert round(d.linear.value, 4) == lin
+        assert d.linear.value == pytest.approx(lin, abs=5e-5)
 
 
 @pytest.mark.parametrize("dof", ["surge", "sway", "heave"])

@@ -16,6 +16,7 @@ from auvmodel.pipeline.vehicle.plant import corner_models, linearise, vehicle_fr
 from auvmodel.pipeline.simulation.simulate import simulate, steady_speed
 
 from conftest import ROOT, decoupled_spec
+from golden_text import assert_matches_golden
 
 
 @pytest.fixture
@@ -112,8 +113,7 @@ def _matlab_structure_ok(text: str) -> None:
 def test_matlab_script_golden_and_structure(vehicle):
     text = matlab_script(vehicle, dofs=["surge", "yaw"])
     _matlab_structure_ok(text)
-    golden = ROOT / "tests" / "goldens" / "plant_decoupled.m"
-    assert text == golden.read_text(), "run `make goldens` and review the diff"
+    assert_matches_golden(text, ROOT / "tests" / "goldens" / "plant_decoupled.m")
 
 
 def test_linearize_and_simulate_commands(tmp_path):

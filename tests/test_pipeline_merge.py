@@ -12,12 +12,13 @@ CFX = SourceSummary("cfx", 0.0089, 28.6, speed_range=(0.0, 0.5))
 
 def test_table9_surge_nominal():
     m = merge_sources([EXPERIMENT, CFX])
-    assert round(m.nominal[0], 3) == 5.379 and round(m.nominal[1], 1) == 25.0
+    assert m.nominal[0] == pytest.approx(5.379, abs=5e-4)
+    assert m.nominal[1] == pytest.approx(25.0, abs=5e-2)
     assert m.nominal == pytest.approx((5.37945, 25.0))
     # two sources of equal weight: the margin is the half-width
     assert m.intervals == ((0.0089, 10.75), (21.4, 28.6))
     assert m.percent[0] == pytest.approx(100 * (10.75 - 5.37945) / 5.37945)
-    assert round(m.percent[1], 1) == 14.4
+    assert m.percent[1] == pytest.approx(14.4, abs=5e-2)
     assert m.speed_range == (0.0, 0.5)
 
 

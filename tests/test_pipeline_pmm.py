@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from auvmodel.parsers.errors import AuvModelError, FitError, ParseError
-from auvmodel.pipeline.cfd.pmm import harmonic_fit, pmm_analysis
+from auvmodel.pipeline.cfd.harmonic import harmonic_fit
+from auvmodel.pipeline.cfd.pmm import pmm_analysis
 
 A, MA, D = 0.02, 12.0, 30.0          # seed 001 Table 8 amplitude; heave M_A [kg], D [N s/m]
 
@@ -182,7 +183,7 @@ def test_no_motion_and_no_stated_motion(tmp_path):
 # ------------------------------------------------------------------ steady runs
 
 def test_steady_straight_line_and_drift_regression(tmp_path):
-    from auvmodel.pipeline.cfd.pmm import steady_coefficients
+    from auvmodel.pipeline.cfd.steady import steady_coefficients
     # seed 001 Table 7 style: w = ±0.1 … ±1.0 m/s, plus drift runs with u = 0.5 m/s
     w = np.concatenate([np.arange(1, 11) * 0.1, -np.arange(1, 11) * 0.1, [0.2, -0.3, 0.4]])
     u = np.concatenate([np.zeros(20), [0.5, 0.5, 0.5]])

@@ -13,6 +13,7 @@ from auvmodel.pipeline.stages import damping_merge
 from auvmodel.pipeline.stages.fit_damping import FitDampingOptions, fit_damping, merge_spec
 
 from conftest import CISCREA, ROOT
+from golden_text import assert_matches_golden
 
 PUBLISHED = [str(CISCREA / "published" / "experiment_table9.yaml"),
              str(CISCREA / "published" / "cfx_table8.yaml")]
@@ -27,10 +28,11 @@ def _spec(files=PUBLISHED, **opts):
 def test_table9_surge_nominal_in_the_spec():
     spec = _spec(dof="surge")
     nominal = spec["damping"]["surge"]["nominal"]
-    assert round(nominal["linear"], 3) == 5.379 and nominal["quadratic"] == pytest.approx(25.0)
+    assert nominal["linear"] == pytest.approx(5.379, abs=5e-4)
+    assert nominal["quadratic"] == pytest.approx(25.0)
     margin = spec["damping"]["surge"]["margin"]
-    assert round(margin["linear"]["percent"], 1) == 99.8
-    assert round(margin["quadratic"]["percent"], 1) == 14.4
+    assert margin["linear"]["percent"] == pytest.approx(99.8, abs=5e-2)
+    assert margin["quadratic"]["percent"] == pytest.approx(14.4, abs=5e-2)
 
 
 def test_round_trip_is_exact():
@@ -47,8 +49,7 @@ def test_exact_text_goldens(name, monkeypatch):
     mod = importlib.util.module_from_spec(tool)
     tool.loader.exec_module(mod)
     files, options = next((f, o) for n, f, o in mod.CASES if n == name)
-    expected = (ROOT / "tests" / "goldens" / name).read_text(encoding="utf-8")
-    assert mod.render(files, options) == expected, "run `make goldens` and review the diff"
+    assert_matches_golden(mod.render(files, options), ROOT / "tests" / "goldens" / name)
 
 
 def test_the_file_states_its_conventions():
@@ -141,7 +142,7 @@ def test_load_dump_property(dofs, rho):
     spec = specs.new_spec("V", rho)
     for dof, sources in dofs.items():
         for name, (lin, quad) in sources.items():
-            specs.put_damping_source(spec, dof, name, {
+            spec = specs.put_damping_source(spec, dof, name, {
                 "symmetric": {"linear": lin, "quadratic": quad, "half_difference": [0.0, 0.0],
                               "speed_range": [0.0, 1.0], "ci95": {"linear": None,
                                                                    "quadratic": None}},

@@ -1,7 +1,8 @@
 """Regenerate the exact-text goldens under tests/goldens (run by `make goldens`).
 
 The goldens lock the spec's key order and number formatting; change them only through this
-script, and review the diff.
+script, and review the diff.  The tests compare the text between numbers exactly and the
+numbers within a tolerance (tests/golden_text.py): the last digits differ between machines.
 """
 from __future__ import annotations
 

@@ -98,7 +98,8 @@ def source_from_mesh(path: str, opts: AddedMassOptions, mesh_units: str | None,
 def write_wamit_file(path: str, a_mesh: np.ndarray, rho: float, length: float, axes: str):
     """The solved matrix as a WAMIT ``.1`` (both limits, equal in an unbounded fluid), in
     WAMIT's z-up axes, nondimensionalised with ρ and the length scale (our own writer)."""
-    from auvmodel.parsers.matrix import SI, Block, HydroCoefficients
+    from auvmodel.parsers.matrix import SI
+    from auvmodel.parsers.wamit_records import Block, HydroCoefficients
     from auvmodel.parsers.wamit import format_wamit_1
     from auvmodel.pipeline.core.atomic import write_atomic
     from auvmodel.pipeline.vehicle import matrix_checks as mc

@@ -1,5 +1,6 @@
 """The added-mass path: WAMIT, MCC or a mesh → Fossen-frame M_A at the spec's reference
-point, checked, merged across sources, and written as the spec's added-mass block.
+point, checked and merged across sources (``stages/added_mass_spec.py`` writes the spec's
+added-mass section).
 
 Conventions: every matrix in the spec is positive added mass (M_A = −[X_u̇ …]) in Fossen body
 axes (x forward, y starboard, z down) about ``frame.reference_point``, SI (kg, kg·m, kg·m²).
@@ -19,12 +20,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from auvmodel.parsers import registry
-from auvmodel.parsers.errors import (AssumptionWarning, AuvModelError, ConventionError,
-                                     MatrixWarning, SpecError)
-from auvmodel.parsers.matrix import FOSSEN_BODY, WAMIT_ZUP, HydroCoefficients, Matrix6
+from auvmodel.parsers.errors import AuvModelError, ConventionError
+from auvmodel.parsers.matrix import FOSSEN_BODY, WAMIT_ZUP, Matrix6
+from auvmodel.parsers.wamit_records import HydroCoefficients
 
 from auvmodel.pipeline.vehicle import matrix_checks as mc
-from auvmodel.pipeline.core import spec as specs
 from auvmodel.pipeline.core.provenance import display_path
 from auvmodel.pipeline.core.provenance import InputFile
 
@@ -221,52 +221,3 @@ def merged_block(sources: dict[str, dict], threshold: float) -> dict:
         out["comparison"] = mc.compare(np.array(sources[full[0]]["matrix"]),
                                        np.array(sources[full[1]]["matrix"]), (full[0], full[1]))
     return out
-
-
-def update_spec(spec: dict | None, sources: list[AddedMassSource], command: str,
-                threshold: float = 0.01, rho: float | None = None) -> dict:
-    """Put the sources into the spec's added-mass block (owner per source) and re-merge."""
-    out = spec if spec is not None else specs.new_spec(rho=rho)
-    block = out.setdefault("added_mass", {"sources": {}})
-    have = block.setdefault("sources", {})
-    for s in sources:
-        old = have.get(s.name)
-        if old is not None and old.get("owner") != OWNER:
-            raise SpecError(f"added-mass source '{s.name}' belongs to `auvmodel "
-                            f"{old.get('owner')}`", hint="name this one with --source")
-        have[s.name] = dict(s.block, owner=OWNER)
-    kept = {k: v for k, v in block.items() if k == "sources"}
-    block.clear()
-    block.update(merged_block(have, threshold))
-    block.update(kept)
-    notes = [n for s in sources for n in s.notes]
-    for n in notes:
-        warnings.warn(n, AssumptionWarning, stacklevel=2)
-    for s in sources:
-        c = s.block["checks"]
-        if c["symmetry"]["flagged"]:
-            i, j = c["symmetry"]["worst_pair"]
-            warnings.warn(f"added-mass source {s.name}: pair {i}-{j} is asymmetric by "
-                          f"{c['symmetry']['worst_relative_percent']:.3g} %", MatrixWarning,
-                          stacklevel=2)
-        if not c["positive_definite"]:
-            warnings.warn(f"added-mass source {s.name} is not positive definite (smallest "
-                          f"eigenvalue of its symmetric part "
-                          f"{c['eigenvalues_of_symmetric_part'][0]:.4g}); a simulator export "
-                          "of it will be refused", MatrixWarning, stacklevel=2)
-    refresh_totals(out)
-    assumed = [f"added-mass source {s.name}: matrix about the file's origin (no --origin-at)"
-               for s in sources if s.block["conventions"]["transfer"]["assumed"]]
-    specs.record_command(out, command, assumed)
-    return out
-
-
-def refresh_totals(spec: dict) -> None:
-    """M = M_RB + M_A and the effective inertia per DOF, when the spec has both blocks."""
-    rb, am = spec.get("rigid_body"), spec.get("added_mass")
-    if not rb or not am or rb.get("mass_matrix") is None or am.get("matrix") is None:
-        return
-    total = np.array(rb["mass_matrix"]) + np.array(am["matrix"])
-    am["total_mass_matrix"] = total.tolist()
-    am["effective_inertia"] = dict(zip(("surge", "sway", "heave", "roll", "pitch", "yaw"),
-                                       np.diag(total).tolist()))

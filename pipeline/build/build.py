@@ -14,11 +14,9 @@ from auvmodel.pipeline.core import spec as specs
 from auvmodel.pipeline.stages import damping_merge
 from auvmodel.pipeline.core.atomic import write_atomic
 from auvmodel.pipeline.build.manifest import Manifest, read_manifest
+from auvmodel.pipeline.build.manifest_schema import AM_FILE
 
-AM_KEYS = {"rho", "length", "axes", "units", "negative", "limit", "period", "origin_at",
-           "symmetrize", "source", "out", "bodies", "body"}
-DAMPING_KEYS = {"source", "units", "column", "model", "rho", "kind", "velocity", "force",
-                "axes", "moment_point", "dof", "format"}
+AM_KEYS = set(AM_FILE.allowed) - {"file"}      # a file source's AddedMassOptions
 
 
 @dataclass(frozen=True)
@@ -34,22 +32,25 @@ class BuildResult:
         return all(g["passed"] for g in self.gates)
 
 
-def _rigid_body(m: Manifest, spec: dict, command: str) -> None:
+def _rigid_body(m: Manifest, spec: dict, command: str) -> dict:
     from auvmodel.pipeline.stages.rigid_body import put_rigid_body
     rb = m.data.get("rigid_body")
     if not rb:
-        return
+        return spec
     spec_f = m.data.get("fluid") or {}
-    put_rigid_body(spec, command, rho=None if spec["fluid"].get("rho") else spec_f.get("rho"),
-                   g=None if spec["fluid"].get("g") else spec_f.get("g"),
-                   mass=rb["mass"], r_g=rb.get("cg", [0.0, 0.0, 0.0]),
-                   moments=rb["inertia"], products=rb.get("products", [0.0, 0.0, 0.0]),
-                   products_sign=rb.get("products_sign", "fossen"),
-                   about=rb.get("about", "cg"), volume=rb.get("volume"), r_b=rb.get("cb"))
+    with m.stage("rigid_body"):
+        return put_rigid_body(
+            spec, command, rho=None if spec["fluid"].get("rho") else spec_f.get("rho"),
+            g=None if spec["fluid"].get("g") else spec_f.get("g"),
+            mass=rb["mass"], r_g=rb.get("cg", [0.0, 0.0, 0.0]),
+            moments=rb["inertia"], products=rb.get("products", [0.0, 0.0, 0.0]),
+            products_sign=rb.get("products_sign", "fossen"),
+            about=rb.get("about", "cg"), volume=rb.get("volume"), r_b=rb.get("cb"))
 
 
-def _added_mass(m: Manifest, spec: dict, command: str) -> None:
-    from auvmodel.pipeline.added_mass.sources import AddedMassOptions, source_from_file, update_spec
+def _added_mass(m: Manifest, spec: dict, command: str) -> dict:
+    from auvmodel.pipeline.added_mass.sources import AddedMassOptions, source_from_file
+    from auvmodel.pipeline.stages.added_mass_spec import update_spec
     from auvmodel.pipeline.stages.added_mass import primitives_source
     sources = []
     for i, item in enumerate(m.data.get("added_mass") or []):
@@ -58,35 +59,41 @@ def _added_mass(m: Manifest, spec: dict, command: str) -> None:
             opts["origin_at"] = tuple(opts["origin_at"])
         if "out" in opts:
             opts["out"] = m.file(opts["out"], "added_mass", i, "out")
-        if "primitives" in item:
-            sources.append(primitives_source(m.file(item["primitives"], "added_mass", i),
-                                             item.get("source"), 0.01))
-        elif "mesh" in item:
-            from auvmodel.pipeline.added_mass.mesh_source import source_from_mesh
-            sources.append(source_from_mesh(m.file(item["mesh"], "added_mass", i),
-                                            AddedMassOptions(**opts), item.get("mesh_units"),
-                                            item.get("mesh_axes", "x-forward")))
-        else:
-            sources.append(source_from_file(m.file(item["file"], "added_mass", i, "file"),
-                                            AddedMassOptions(**opts)))
-    if sources:
-        update_spec(spec, sources, command)
+        with m.stage("added_mass", i):
+            if "primitives" in item:
+                sources.append(primitives_source(m.file(item["primitives"], "added_mass", i),
+                                                 item.get("source"), 0.01))
+            elif "mesh" in item:            # the source's rho, else the manifest's fluid
+                from auvmodel.pipeline.added_mass.mesh_source import source_from_mesh
+                rho = item.get("rho", (m.data.get("fluid") or {}).get("rho"))
+                mesh_opts = AddedMassOptions(rho=rho, origin_at=opts.get("origin_at"),
+                                             source=item.get("source"))
+                sources.append(source_from_mesh(m.file(item["mesh"], "added_mass", i),
+                                                mesh_opts, item.get("mesh_units"),
+                                                item.get("mesh_axes", "x-forward"),
+                                                item.get("symmetry", "detect")))
+            else:
+                sources.append(source_from_file(m.file(item["file"], "added_mass", i, "file"),
+                                                AddedMassOptions(**opts)))
+    with m.stage("added_mass"):
+        return update_spec(spec, sources, command) if sources else spec
 
 
-def _damping(m: Manifest, spec: dict, command: str) -> None:
+def _damping(m: Manifest, spec: dict, command: str) -> dict:
     from auvmodel.pipeline.stages.fit_damping import FitDampingOptions, fit_damping
     weights: dict[str, dict[str, float]] = {}
     for i, item in enumerate(m.data.get("damping") or []):
         if "pool" in item:
             from auvmodel.pipeline.stages.experiment_pool import experiment_pool
             table = item.get("thrust_table")
-            spec, results = experiment_pool(
-                m.file(item["pool"], "damping", i, "pool"),
-                None if table is None else m.file(table, "damping", i, "thrust_table"),
-                spec, command, item.get("source", "pool"), item.get("model", "both"),
-                bool(item.get("deduction", False)), bool(item.get("transient", False)),
-                item.get("inertia") or {}, float(item.get("tether_quadratic", 0.0)),
-                rho=item.get("rho"))
+            with m.stage("damping", i):
+                spec, results = experiment_pool(
+                    m.file(item["pool"], "damping", i, "pool"),
+                    None if table is None else m.file(table, "damping", i, "thrust_table"),
+                    spec, command, item.get("source", "pool"), item.get("model", "both"),
+                    bool(item.get("deduction", False)), bool(item.get("transient", False)),
+                    item.get("inertia") or {}, float(item.get("tether_quadratic", 0.0)),
+                    rho=item.get("rho"))
             if "weight" in item:
                 for r in results:
                     weights.setdefault(r.dof, {})[r.name] = float(item["weight"])
@@ -95,14 +102,17 @@ def _damping(m: Manifest, spec: dict, command: str) -> None:
         opts = FitDampingOptions(dof=item.get("dof"), source=item.get("source"),
                                  format=item.get("format"), units=item.get("units"),
                                  column=item.get("column"), model=item.get("model", "both"),
-                                 conventions=conv, rho=item.get("rho"), kind=item.get("kind"))
-        spec, results = fit_damping([m.file(item["file"], "damping", i, "file")], opts, spec,
-                                    command)
+                                 conventions=conv, rho=item.get("rho"), kind=item.get("kind"),
+                                 x_kind=item.get("x_kind"))
+        with m.stage("damping", i):
+            spec, results = fit_damping([m.file(item["file"], "damping", i, "file")], opts,
+                                        spec, command)
         if "weight" in item:
             for r in results:
                 weights.setdefault(r.dof, {})[r.name] = float(item["weight"])
     for dof, w in weights.items():
-        damping_merge.remerge(spec, dof, w)
+        with m.stage("damping"):
+            damping_merge.remerge(spec, dof, w)
     for dof, o in ((m.data.get("overrides") or {}).get("damping") or {}).items():
         if dof not in spec["damping"]:
             raise m.doc.error(f"override for {dof}, which has no damping source",
@@ -111,20 +121,26 @@ def _damping(m: Manifest, spec: dict, command: str) -> None:
                                             "quadratic": float(o["quadratic"]),
                                             "reason": str(o.get("reason", "manifest")),
                                             "at": f"{m.path}:{m.line('overrides', 'damping', dof)}"}
-        damping_merge.remerge(spec, dof)
+        with m.stage("overrides", "damping", dof):
+            damping_merge.remerge(spec, dof)
         specs.record_command(spec, command, [f"damping.{dof} nominal overridden by the "
                                              f"manifest: {o.get('reason', '')}"])
+    return spec
 
 
-def _compensator(m: Manifest, spec: dict, command: str) -> None:
+def _compensator(m: Manifest, spec: dict, command: str) -> dict:
     from auvmodel.pipeline.stages.compensate import compensate
     c = m.data.get("compensator")
     if not c:
-        return
-    compensate(spec, c["dof"], tuple(c["range"]), c.get("target_linear"),
-               c.get("target_margin"), None, c.get("model"), None, c.get("limit"),
-               c.get("x0", 0.0), not c.get("warn_limits", False), command,
-               c.get("use_intervals", True))
+        return spec
+    coeffs = c.get("model_coeffs")
+    with m.stage("compensator"):
+        spec, _ = compensate(spec, c["dof"], tuple(c["range"]), c.get("target_linear"),
+                             c.get("target_margin"), None, c.get("model"),
+                             None if coeffs is None else tuple(coeffs), c.get("limit"),
+                             c.get("x0", 0.0), not c.get("warn_limits", False), command,
+                             c.get("use_intervals", True))
+    return spec
 
 
 def evaluate_gates(spec: dict, gates: dict) -> list[dict]:
@@ -170,21 +186,22 @@ def build(manifest_path: str, outdir: str, command: str) -> BuildResult:
     caught = []
     with warnings.catch_warnings(record=True) as record:
         warnings.simplefilter("always")
-        _rigid_body(m, spec, command)
-        _added_mass(m, spec, command)
-        _damping(m, spec, command)
-        _compensator(m, spec, command)
+        spec = _rigid_body(m, spec, command)
+        spec = _added_mass(m, spec, command)
+        spec = _damping(m, spec, command)
+        spec = _compensator(m, spec, command)
     caught = [str(w.message) for w in record]
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
     files = []
     spec_path = out / f"{_slug(m.name)}.yaml"
-    for kind in m.data.get("exports") or []:
+    for i, kind in enumerate(m.data.get("exports") or []):
         from auvmodel.pipeline.exports.common import export
         suffix = {"gz-sim": ".sdf", "uuv": "_uuv.urdf.xacro", "mss-mat": ".mat",
                   "json": ".json"}[kind]
         path = out / f"{_slug(m.name)}{suffix}"
-        export(spec, kind, str(path))
+        with m.stage("exports", i):
+            export(spec, kind, str(path))
         files.append(str(path))
     plots = []
     if spec.get("damping") and m.data.get("plots", True):

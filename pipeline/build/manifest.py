@@ -23,21 +23,24 @@
     gates: {max_margin_percent: 200, positive_definite: true}
     plots: true                      # the damping plot (false for large batches)
 
-Paths are relative to the manifest; errors name the manifest's line.
+Paths are relative to the manifest; errors name the manifest's line.  Every key and its type
+is a row of ``manifest_schema`` (printed by ``auvmodel build --schema``).
 """
 from __future__ import annotations
 
+import re
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from auvmodel.parsers import schema
-from auvmodel.parsers.errors import ParseError
-from auvmodel.parsers.records import DOFS
+from auvmodel.parsers.errors import AuvModelError, ParseError
 from auvmodel.parsers.yamlfile import Located, load
 
-TOP = {"auvmodel_manifest", "name", "fluid", "reference_point", "rigid_body", "added_mass",
-       "damping", "compensator", "overrides", "exports", "gates", "plots"}
-EXPORTS = ("gz-sim", "uuv", "mss-mat", "json")
+from auvmodel.pipeline.build.manifest_schema import EXPORTS, ROOT, section_at, validate
+from auvmodel.pipeline.build.manifest_types import Section, label
+
+TOP = set(ROOT.allowed)
+FLAG = re.compile(r"(?<![\w-])--([a-z][a-z0-9-]*)")
 
 
 @dataclass(frozen=True)
@@ -58,34 +61,56 @@ class Manifest:
     def line(self, *keys) -> int:
         return self.doc.line(*keys)
 
+    @contextmanager
+    def stage(self, *keys):
+        """Run a stage for the manifest entry at ``keys``: its bad-input errors come out in
+        manifest words (``rho:`` on the source, not ``--rho``) with the entry's line."""
+        try:
+            yield
+        except AuvModelError as exc:
+            raise self.reworded(exc, *keys) from exc
+
+    def reworded(self, exc: AuvModelError, *keys) -> AuvModelError:
+        section = section_at(self.data, keys)
+        message, hint = reword(exc.message, section), reword(exc.hint, section)
+        path, line = exc.path, exc.line
+        where = f"{label(keys)} at {self.path}:{self.line(*keys)}"
+        if path is None:
+            path, line = self.path, self.line(*keys)
+        elif Path(path).resolve() != Path(self.path).resolve():
+            hint = f"{hint}; the manifest entry is {where}" if hint else (
+                f"the manifest entry is {where}")
+        try:
+            return type(exc)(message, path, line, exc.text, hint)
+        except TypeError:                 # a subclass with its own signature
+            return AuvModelError(message, path, line, exc.text, hint)
+
 
 def read_manifest(path: str) -> Manifest:
+    """Read and check a manifest: every section typed, unknown keys refused at their line."""
     doc = load(path)
-    schema.version(doc, "auvmodel_manifest")
-    data = schema.mapping(doc, doc.data, allowed=TOP)
-    if "name" not in data:
-        raise doc.error("the manifest needs a 'name'")
-    fluid = schema.mapping(doc, data.get("fluid") or {}, "fluid", allowed={"rho", "g"})
-    for k in ("rho", "g"):
-        if k in fluid:
-            schema.number(doc, fluid[k], "fluid", k, positive=True)
-    for section in ("added_mass", "damping"):
-        items = data.get(section) or []
-        if not isinstance(items, list):
-            raise doc.error(f"'{section}' must be a list of sources", section)
-        for i, item in enumerate(items):
-            schema.mapping(doc, item, section, i)
-            if not {"file", "mesh", "primitives", "pool"} & set(item):
-                raise doc.error("a source needs 'file' (or 'mesh', 'primitives', 'pool')",
-                                section, i)
-    for i, kind in enumerate(data.get("exports") or []):
-        if kind not in EXPORTS:
-            raise doc.error(f"unknown export '{kind}'", "exports", i,
-                            hint=f"use {', '.join(EXPORTS)}")
-    for dof in ((data.get("overrides") or {}).get("damping") or {}):
-        if dof not in DOFS:
-            raise doc.error(f"unknown DOF '{dof}'", "overrides", "damping", dof)
+    data = validate(doc)
     return Manifest(str(path), doc, str(data["name"]), Path(path).resolve().parent, data)
 
 
-__all__ = ["Manifest", "read_manifest", "ParseError"]
+def reword(text: str | None, section: Section) -> str | None:
+    """A stage's message in manifest words: ``--rho`` → ``rho:``, the section's own phrases
+    (``--model NAME`` → ``model: NAME``), ``the command line`` → ``the manifest``."""
+    if not text:
+        return text
+    text = re.sub(r"\bCLI (?=--)", "", text)
+    text = re.sub(r"--units '([^'=]*)=UNIT'", r"`units: {\1: UNIT}`", text)
+    for cli, words in sorted(section.flags.items(), key=lambda kv: -len(kv[0])):
+        text = re.sub(re.escape(cli) + r"(?![\w-])", lambda _: words, text)
+    text = text.replace("the command line", "the manifest")
+
+    def key(m: re.Match) -> str:
+        name = m.group(1).replace("-", "_")
+        if name in section.allowed:
+            return f"`{name}:`"
+        return f"`auvmodel {section.command or 'build'} --{m.group(1)}` (no manifest key)"
+    text = FLAG.sub(key, text)
+    return re.sub(r"(`[^`]+`)(?: or \1)+", r"\1", text)
+
+
+__all__ = ["Manifest", "read_manifest", "reword", "EXPORTS", "TOP", "ParseError"]

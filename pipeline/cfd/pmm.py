@@ -33,41 +33,18 @@ from auvmodel.parsers import registry
 from auvmodel.parsers.errors import FitError, ParseError
 from auvmodel.parsers.records import DOFS, Column, Table
 
+from auvmodel.pipeline.cfd.harmonic import HarmonicFit, detect_omega, harmonic_fit, whole_periods
+from auvmodel.pipeline.cfd.sname import (FORCE_DIMENSIONS, FORCE_LETTER, VELOCITY_LETTER, Nondim,
+                                         column_dof, nondim_factors)
 from auvmodel.pipeline.core.provenance import file_sha256
 
 Motion = Literal["surge", "sway", "heave", "roll", "pitch", "yaw"]
-Nondim = Literal["prime", "bis", "none"]
 FrequencyUnit = Literal["Hz", "rad/s"]
 
-FORCE_LETTER = dict(zip(DOFS, "XYZKMN"))
-VELOCITY_LETTER = dict(zip(DOFS, "uvwpqr"))
-_FORCE_ALIASES = {"surge": ("fx", "x", "surge", "drag"), "sway": ("fy", "y", "sway"),
-                  "heave": ("fz", "z", "heave"), "roll": ("mx", "k", "roll"),
-                  "pitch": ("my", "m", "pitch"), "yaw": ("mz", "n", "yaw")}
 _MOTION_DIMENSIONS = ("length", "angle", "dimensionless")
-_FORCE_DIMENSIONS = ("force", "moment", "torque")
 # the fit of the motion itself must leave less than this fraction of its amplitude (RMS)
 HARMONIC_TOLERANCE = 0.02
 TIME_TOLERANCE = 1e-6           # relative to the sampling step: equal time bases
-
-
-def _rotational(dof: str) -> int:
-    return int(DOFS.index(dof) >= 3)
-
-
-@dataclass(frozen=True)
-class HarmonicFit:
-    """F = F₀ + F_s sin θ + F_c cos θ over whole periods, with 1σ uncertainties."""
-    mean: float
-    in_phase: float               # F_s
-    quadrature: float             # F_c
-    std: tuple[float, float, float]
-    residual_rms: float
-    relative_residual: float      # residual RMS / √(F_s² + F_c²)
-    n_points: int
-    periods: int
-    t_start: float
-    t_end: float
 
 
 @dataclass(frozen=True)
@@ -173,54 +150,6 @@ class PmmResult:
                 "provenance": prov}
 
 
-# --------------------------------------------------------------------------- fitting
-
-def harmonic_fit(t: np.ndarray, y: np.ndarray, omega: float, phase: float = 0.0
-                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Least squares y ≈ c₀ + c_s sin θ + c_c cos θ; returns (coef, 1σ, residual)."""
-    th = omega * t + phase
-    A = np.column_stack([np.ones_like(t), np.sin(th), np.cos(th)])
-    coef, *_ = np.linalg.lstsq(A, y, rcond=None)
-    resid = y - A @ coef
-    dof = max(len(t) - 3, 1)
-    cov = float(resid @ resid) / dof * np.linalg.inv(A.T @ A)
-    return coef, np.sqrt(np.diag(cov)), resid
-
-
-def _detect_omega(t: np.ndarray, y: np.ndarray) -> float:
-    """The motion's angular frequency: FFT peak, refined by minimising the fit's SSE."""
-    from scipy.optimize import minimize_scalar
-    dt = float(np.median(np.diff(t)))
-    n = len(y)
-    pad = 8 * n
-    spec = np.abs(np.fft.rfft((y - y.mean()) * np.hanning(n), pad))
-    freqs = np.fft.rfftfreq(pad, dt)
-    k = int(np.argmax(spec[1:]) + 1)
-    w0 = 2 * np.pi * freqs[k]
-    dw = 2 * np.pi / (n * dt)
-    res = minimize_scalar(lambda w: float(np.sum(harmonic_fit(t, y, w)[2] ** 2)),
-                          bounds=(max(w0 - dw, 1e-9), w0 + dw), method="bounded",
-                          options={"xatol": 1e-10 * w0})
-    return float(res.x)
-
-
-def _window(t: np.ndarray, omega: float, trim: float, path: str, line: int,
-            min_periods: int) -> tuple[np.ndarray, int]:
-    """Rows of the last whole periods after ``trim`` seconds; refuses too few periods."""
-    period = 2 * np.pi / omega
-    start = t[0] + trim
-    span = t[-1] - start
-    periods = int(np.floor(span / period + 1e-9))
-    if periods < min_periods:
-        raise FitError(f"only {max(span, 0) / period:.2f} periods of motion after trimming "
-                       f"{trim:g} s (period {period:.4g} s); at least {min_periods} whole "
-                       "periods are needed", path, line,
-                       hint="run the simulation longer, or trim less of the start-up")
-    t0 = t[-1] - periods * period
-    keep = np.flatnonzero(t >= t0 - 1e-9 * period)
-    return keep, periods
-
-
 # --------------------------------------------------------------------------- columns
 
 def _time_column(table: Table, path: str) -> np.ndarray:
@@ -234,20 +163,12 @@ def _time_column(table: Table, path: str) -> np.ndarray:
     return t
 
 
-def _force_dof(col: Column) -> str | None:
-    name = col.name.strip().lower()
-    for dof, aliases in _FORCE_ALIASES.items():
-        if name in aliases or name == dof:
-            return dof
-    return None
-
-
 def _force_columns(table: Table, forces, path: str) -> list[tuple[str, Column]]:
     out = []
     if forces is None:
         for c in table.columns[1:]:
-            if c.dimension in _FORCE_DIMENSIONS:
-                dof = _force_dof(c)
+            if c.dimension in FORCE_DIMENSIONS:
+                dof = column_dof(c)
                 if dof is None:
                     raise ParseError(f"cannot tell which DOF force column '{c.name}' is", path,
                                      c.line, hint="name it Fx, Fy, Fz, Mx, My or Mz, or pass "
@@ -272,33 +193,6 @@ def _motion_column(table: Table, motion: str, selector: str | None, path: str) -
     hits = [c for c in table.columns[1:] if c.name.strip().lower() in names
             and c.dimension in _MOTION_DIMENSIONS]
     return hits[0] if len(hits) == 1 else None
-
-
-# --------------------------------------------------------------------------- nondim
-
-def _nondim_factors(force_dof: str, motion: str, system: Nondim, rho, length, speed,
-                    mass, g) -> tuple[dict | None, str]:
-    """Divisors of the acceleration and velocity derivatives, and the stated rule."""
-    k = _rotational(force_dof) + _rotational(motion)
-    if system == "none":
-        return None, "none (dimensional SI values only)"
-    if rho is None or length is None:
-        return None, "not computed: rho and length are needed"
-    if system == "prime":
-        if speed is None or speed == 0:
-            return None, ("prime system undefined at U = 0 (hover): dimensional values only; "
-                          "use the bis system by option")
-        return ({"acceleration": 0.5 * rho * length ** (3 + k),
-                 "velocity": 0.5 * rho * length ** (2 + k) * speed},
-                "SNAME prime: forces over 1/2 rho L^2 U^2, moments over 1/2 rho L^3 U^2; "
-                "acceleration derivatives over 1/2 rho L^(3+k), velocity derivatives over "
-                "1/2 rho L^(2+k) U, k = number of rotational indices")
-    if mass is None:
-        return None, "not computed: the bis system needs the mass unit m = rho * volume"
-    return ({"acceleration": mass * length ** k,
-             "velocity": mass * np.sqrt(g / length) * length ** k},
-            "bis: mass unit m, length L, time sqrt(L/g); acceleration derivatives over "
-            "m L^k, velocity derivatives over m sqrt(g/L) L^k, k = number of rotational indices")
 
 
 # --------------------------------------------------------------------------- entry
@@ -368,7 +262,7 @@ def pmm_analysis(paths: Sequence[str | Path] | str | Path, *, motion: Motion,
     if frequency is not None and frequency_unit not in ("Hz", "rad/s"):
         raise FitError("a frequency was given without its unit",
                        hint="state frequency_unit='Hz' or 'rad/s' (seed 001 Table 8 uses Hz)")
-    note = _nondim_factors("heave", "heave", nondim, rho, length, speed, bis_mass, g)[1]
+    note = nondim_factors("heave", "heave", nondim, rho, length, speed, bis_mass, g)[1]
     runs = []
     for path, mpath, a_given, f_given in zip(paths, mpaths, amps, freqs):
         runs.append(_one_run(str(path), None if mpath is None else str(mpath), motion,
@@ -416,9 +310,9 @@ def _one_run(path, mpath, motion, motion_column, forces, a_given, f_given, f_uni
     motion_resid = None
     phase = 0.0
     if xi is not None:
-        omega_det = _detect_omega(t, xi) if omega_given is None else omega_given
+        omega_det = detect_omega(t, xi) if omega_given is None else omega_given
         if omega_given is not None:      # a stated frequency in the wrong unit, caught here
-            seen = _detect_omega(t, xi)
+            seen = detect_omega(t, xi)
             if abs(seen - omega_given) > 0.02 * omega_given:
                 raise FitError(f"the stated frequency {f_given:g} {f_unit} "
                                f"({omega_given:.4g} rad/s) and the motion's {seen:.4g} rad/s "
@@ -426,9 +320,9 @@ def _one_run(path, mpath, motion, motion_column, forces, a_given, f_given, f_uni
                                hint="check the unit (Hz or rad/s) or leave the frequency "
                                     "to be detected")
         tr = trim if trim is not None else trim_periods * 2 * np.pi / omega_det
-        keep, _ = _window(t, omega_det, tr, path, table.line_of_row(0), min_periods)
+        keep, _ = whole_periods(t, omega_det, tr, path, table.line_of_row(0), min_periods)
         if omega_given is None:          # refine on the settled part only
-            omega_det = _detect_omega(t[keep], xi[keep])
+            omega_det = detect_omega(t[keep], xi[keep])
         coef, _, resid = harmonic_fit(t[keep], xi[keep], omega_det)
         amp_det = float(np.hypot(coef[1], coef[2]))
         if amp_det <= 0:
@@ -456,11 +350,11 @@ def _one_run(path, mpath, motion, motion_column, forces, a_given, f_given, f_uni
     if amp <= 0:
         raise FitError(f"amplitude {amp:g} is not positive", path)
     tr = trim if trim is not None else trim_periods * 2 * np.pi / omega
-    keep, periods = _window(t, omega, tr, path, table.line_of_row(0), min_periods)
+    keep, periods = whole_periods(t, omega, tr, path, table.line_of_row(0), min_periods)
 
     coefs = []
     for dof, col in _force_columns(table, forces, path):
-        f = col.si(path, _FORCE_DIMENSIONS)
+        f = col.si(path, FORCE_DIMENSIONS)
         c, s, resid = harmonic_fit(t[keep], f[keep], omega, phase)
         rms = float(np.sqrt(np.mean(resid ** 2)))
         hf = HarmonicFit(float(c[0]), float(c[1]), float(c[2]), tuple(float(v) for v in s),
@@ -475,7 +369,7 @@ def _one_run(path, mpath, motion, motion_column, forces, a_given, f_given, f_uni
         d_s = s[2] / (amp * omega)
         F, v = FORCE_LETTER[dof], VELOCITY_LETTER[motion]
         sname = {f"{F}_{v}dot": float(-ma), f"{F}_{v}": float(-d)}
-        factors, _ = _nondim_factors(dof, motion, nondim, rho, length, speed, bis_mass, g)
+        factors, _ = nondim_factors(dof, motion, nondim, rho, length, speed, bis_mass, g)
         nd = None
         if factors is not None:
             nd = {f"{F}_{v}dot": float(-ma / factors["acceleration"]),
@@ -484,127 +378,3 @@ def _one_run(path, mpath, motion, motion_column, forces, a_given, f_given, f_uni
                                  hf))
     return PmmRun(path, file_sha256(path), mpath, float(amp), float(omega), phase, a_src, f_src,
                   motion_resid, tuple(coefs))
-
-
-# --------------------------------------------------------------------------- steady runs
-
-_FACTOR = {"u": "surge", "v": "sway", "w": "heave", "p": "roll", "q": "pitch", "r": "yaw"}
-
-
-def _parse_term(term: str, path: str) -> list[tuple[str, bool]]:
-    """'u|u|' → [('u', False), ('u', True)]; '1' → [] (a constant)."""
-    s, out, i = term.replace(" ", ""), [], 0
-    if s == "1":
-        return out
-    while i < len(s):
-        if s[i] == "|" and i + 2 < len(s) and s[i + 2] == "|" and s[i + 1] in _FACTOR:
-            out.append((s[i + 1], True))
-            i += 3
-        elif s[i] in _FACTOR:
-            out.append((s[i], False))
-            i += 1
-        else:
-            raise FitError(f"cannot read regression term '{term}'", path,
-                           hint="write products of u v w p q r, |x| for an absolute value, "
-                                "e.g. 'u|u|', 'uv', 'w', '1'")
-    if not 1 <= len(out) <= 2:
-        raise FitError(f"term '{term}' has {len(out)} factors; 1 or 2 are supported", path)
-    return out
-
-
-@dataclass(frozen=True)
-class SteadyFit:
-    """Force = Σ c_k · term_k over steady straight-line or drift runs (SNAME derivatives)."""
-    path: str
-    sha256: str
-    force: str
-    force_dof: str
-    terms: tuple[str, ...]
-    values: tuple[float, ...]
-    std: tuple[float, ...]
-    rmse: float                   # sqrt(SSE / (n − p))
-    n_points: int
-    nondimensional: tuple[float | None, ...]
-    nondim_note: str
-
-    def value(self, term: str) -> float:
-        return self.values[self.terms.index(term)]
-
-    def as_block(self) -> dict:
-        F = FORCE_LETTER[self.force_dof]
-        name = (lambda t: f"{F}_{t.replace(' ', '')}" if t != "1" else f"{F}_0")
-        return {"conventions": {"model": "F = sum of coefficient * term (SNAME derivatives, "
-                                         "least squares); positive D entries are their "
-                                         "negatives",
-                                "units": "SI", "nondimensional": self.nondim_note,
-                                "rmse": "sqrt(SSE / (n - p))"},
-                "force": {"column": self.force, "dof": self.force_dof},
-                "coefficients": {name(t): {"value": v, "std": s, "nondimensional": nd}
-                                 for t, v, s, nd in zip(self.terms, self.values, self.std,
-                                                        self.nondimensional)},
-                "rmse": self.rmse, "n_points": self.n_points,
-                "provenance": [{"file": self.path, "sha256": self.sha256, "read_as": "table"}]}
-
-
-def steady_coefficients(path: str | Path, *, force: str, terms: Sequence[str],
-                        force_dof: str | None = None, rho: float | None = None,
-                        length: float | None = None, speed: float | None = None,
-                        units=None) -> SteadyFit:
-    """Least-squares derivatives from steady straight-line and drift runs (seed 001 Table 7,
-    9: X_u|u|, Z_w|w|, Y_uv, Z_uw …).
-
-    The table has one row per run: velocity columns named u, v, w [m/s] and p, q, r
-    [rad/s] (the first one first), and the force column.  Prime values divide by
-    ½ρL^(2+k)U^(2−n), k the rotational indices (force and factors), n the number of
-    velocity factors (X_u|u| over ½ρL², Z_w over ½ρL²U, N_r|r| over ½ρL⁵); a term with
-    fewer than two factors needs the reference ``speed`` U ≠ 0, else it stays dimensional.
-    """
-    path = str(path)
-    table = registry.read(path, units=units) if units is not None else registry.read(path)
-    fcol = table.column(force)
-    dof = force_dof or _force_dof(fcol)
-    if dof not in DOFS:
-        raise ParseError(f"cannot tell which DOF force column '{fcol.name}' is", path,
-                         fcol.line, hint="name it Fx … Mz or give force_dof")
-    y = fcol.si(path, _FORCE_DIMENSIONS)
-    parsed = [_parse_term(t, path) for t in terms]
-    vel = {}
-    for c in table.columns:
-        key = c.name.strip().lower()
-        if key in _FACTOR:
-            vel[key] = c.si(path, ("velocity", "angular_velocity"))
-    cols = []
-    for term, factors in zip(terms, parsed):
-        col = np.ones(table.n_rows)
-        for letter, absolute in factors:
-            if letter not in vel:
-                raise ParseError(f"term '{term}' needs a velocity column '{letter}'", path,
-                                 table.header_line, hint="add it, e.g. 'w (m/s)'")
-            col = col * (np.abs(vel[letter]) if absolute else vel[letter])
-        cols.append(col)
-    A = np.column_stack(cols)
-    n, p = A.shape
-    if n <= p:
-        raise FitError(f"{n} runs cannot fit {p} terms with a residual", path,
-                       table.header_line, hint="add runs or drop terms")
-    if np.linalg.matrix_rank(A) < p:
-        raise FitError(f"the terms {', '.join(terms)} are not independent over these runs",
-                       path, table.header_line, hint="drop a term or add runs that separate them")
-    coef, *_ = np.linalg.lstsq(A, y, rcond=None)
-    resid = y - A @ coef
-    s2 = float(resid @ resid) / (n - p)
-    std = np.sqrt(np.diag(s2 * np.linalg.inv(A.T @ A)))
-    nd, note = [], "prime not computed: rho and length are needed"
-    if rho is not None and length is not None:
-        note = ("SNAME prime: 1/2 rho L^(2+k) U^(2-n), k rotational indices, n velocity "
-                "factors; a term needing U at U = 0 stays dimensional")
-    for c, factors in zip(coef, parsed):
-        k = _rotational(dof) + sum(_rotational(_FACTOR[f]) for f, _ in factors)
-        nf = len(factors)
-        if rho is None or length is None or (nf < 2 and not speed):
-            nd.append(None)
-        else:
-            nd.append(float(c / (0.5 * rho * length ** (2 + k) * speed ** (2 - nf))))
-    return SteadyFit(path, file_sha256(path), fcol.name, dof, tuple(terms),
-                     tuple(float(c) for c in coef), tuple(float(s) for s in std),
-                     float(np.sqrt(s2)), n, tuple(nd), note)

@@ -19,8 +19,12 @@ from typing import Any
 import yaml
 
 from auvmodel.parsers.errors import ParseError, SpecError
-from auvmodel.parsers.records import DOFS, ROTATIONAL
+from auvmodel.parsers.records import DOFS
 from auvmodel.parsers.yamlfile import Located, load as load_located
+
+from auvmodel.pipeline.core.blocks import (UNITS, AddedMassBlock, CompensatorBlock,  # noqa: F401
+                                           DampingEntry, RigidBodyBlock, Where)
+from auvmodel.pipeline.core.ownership import put_block
 
 
 SCHEMA_VERSION = 1
@@ -43,12 +47,6 @@ CONVENTIONS = {
     "damping": "tau = -(D_L + D_Q|nu|) nu; positive D entries",
     "units": "SI (m, s, kg, N, rad)",
 }
-UNITS = {
-    "translational": {"linear": "N s/m", "quadratic": "N s^2/m^2"},
-    "rotational": {"linear": "N m s/rad", "quadratic": "N m s^2/rad^2"},
-}
-
-
 def new_spec(vehicle: str | None = None, rho: float | None = None, g: float | None = None,
              reference_point: dict | None = None) -> dict:
     """An empty spec.  ``reference_point``: {name, position [m], assumed, note}."""
@@ -177,25 +175,23 @@ def _validated(doc: Located) -> dict:
     if not isinstance(rp, dict) or not _vector3(rp.get("position")):
         raise doc.error("frame.reference_point.position must be three numbers [m]", "frame",
                         "reference_point", cls=SpecError)
+    # every owned section through its typed record: the same checks as when it is written
     for dof, block in data["damping"].items():
-        if dof not in DOFS:
-            raise doc.error(f"unknown DOF '{dof}' under damping", "damping", dof,
-                            hint=f"use one of {', '.join(DOFS)}", cls=SpecError)
-        if not isinstance(block, dict) or not isinstance(block.get("sources"), dict):
-            raise doc.error(f"damping.{dof} needs a 'sources' mapping", "damping", dof,
+        DampingEntry.from_block(block, Where(doc, ("damping", dof)))
+    if data.get("added_mass") is not None:
+        AddedMassBlock.from_block(data["added_mass"], Where(doc, ("added_mass",)))
+    if data.get("rigid_body") is not None:
+        RigidBodyBlock.from_block(data["rigid_body"], Where(doc, ("rigid_body",)))
+    if data.get("compensator") is not None:
+        comp = data["compensator"]
+        if not isinstance(comp, dict):
+            raise doc.error("'compensator' must be a mapping of DOFs", "compensator",
                             cls=SpecError)
-        for name, src in block["sources"].items():
-            keys = ("damping", dof, "sources", name)
-            if not isinstance(src, dict) or "owner" not in src or "symmetric" not in src:
-                raise doc.error(f"source '{name}' needs 'owner' and 'symmetric'", *keys,
-                                cls=SpecError)
-            for term in ("linear", "quadratic"):
-                _number(doc, src["symmetric"].get(term), *keys, "symmetric", term)
-        nominal = block.get("nominal")
-        if nominal is not None:
-            for term in ("linear", "quadratic"):
-                _number(doc, nominal.get(term) if isinstance(nominal, dict) else None,
-                        "damping", dof, "nominal", term)
+        for dof, block in comp.items():
+            if dof not in DOFS:
+                raise doc.error(f"unknown DOF '{dof}' under compensator", "compensator", dof,
+                                hint=f"use one of {', '.join(DOFS)}", cls=SpecError)
+            CompensatorBlock.from_block(block, Where(doc, ("compensator", dof)))
     return data
 
 
@@ -204,31 +200,11 @@ def _vector3(v) -> bool:
             and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v))
 
 
-def _number(doc: Located, v, *keys):
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
-        raise doc.error(f"'{'.'.join(map(str, keys))}' must be a non-negative number, not "
-                        f"{v!r}", *keys, cls=SpecError)
-
-
 # --- updates -------------------------------------------------------------------------
 
-def put_damping_source(spec: dict, dof: str, name: str, block: dict, owner: str) -> None:
-    """Create or replace one source of a DOF; refuses a block another command owns."""
-    dofs = spec.setdefault("damping", {})
-    entry = dofs.setdefault(dof, {"nominal": None, "units": _units(dof), "margin": None,
-                                  "weights": {}, "sources": {}})
-    old = entry["sources"].get(name)
-    if old is not None and old.get("owner") != owner:
-        raise SpecError(f"damping source '{dof}/{name}' belongs to `auvmodel "
-                        f"{old.get('owner')}`, not `auvmodel {owner}`",
-                        hint="give this source another name with --source")
-    entry["sources"][name] = dict(block, owner=owner)
-    # keep DOFs in their canonical order whatever order commands add them
-    spec["damping"] = {d: dofs[d] for d in DOFS if d in dofs}
-
-
-def _units(dof: str) -> dict:
-    return dict(UNITS["rotational" if dof in ROTATIONAL else "translational"])
+def put_damping_source(spec: dict, dof: str, name: str, block: dict, owner: str) -> dict:
+    """A new spec with one damping source of a DOF created or replaced (``put_block``)."""
+    return put_block(spec, f"damping.{dof}", name, block, owner)
 
 
 def record_command(spec: dict, command: str, assumptions: list[str]) -> None:

@@ -1,5 +1,6 @@
-"""Free-decay tests (seed 002 §IV): marker track + rig file → added mass and damping of the
-scale model, several runs → per-amplitude groups, similitude scale-up, Table 9.
+"""Free-decay tests (seed 002 §IV): one marker track + rig file → added mass and damping of
+the scale model.  Combining runs, similitude scale-up and seed 002 Table 9 are
+:mod:`auvmodel.pipeline.experiments.decay_runs`.
 
 Angle (cfd_exports.md §4.3): pendulum θ = atan2(x − x_p, ±(y_p − y)), + when the track's y
 points up; torsion rig (camera above, looking down) ψ = ∓atan2(y − y_p, x − x_p), positive
@@ -21,32 +22,25 @@ panel-code values of A_ij and A_jj at model scale are subtracted ("subtracted").
 
 KC = U_max·T_d/D, U_max = l·max|θ̇| of the fitted motion (torsion: D/2·max|ψ̇|), D the
 equivalent-sphere diameter (6∇/π)^(1/3) of the model unless a length is given.
-
-Seed 002 Table 9 (:func:`seed002_table9`): the paper prints R = 3.33 but its numbers use
-R = 10/3, and it scaled the yaw added inertia with R³ where its own Table 7 (eq. 14) gives
-R⁵: with R⁵ the yaw difference is about 30 %, not 677 %.
 """
 from __future__ import annotations
 
 import math
 import os
 import warnings
-from dataclasses import dataclass, field
-from typing import Literal, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Literal, Mapping
 
 import numpy as np
-from scipy import stats
 
 from auvmodel.parsers import registry
 from auvmodel.parsers.decay_setup import DecaySetup
 from auvmodel.parsers.errors import AssumptionWarning, FitError
-from auvmodel.parsers.records import DOFS, ROTATIONAL
+from auvmodel.parsers.records import DOFS
 from auvmodel.parsers.tracks import Track
 
-from auvmodel.pipeline.experiments.decay_fit import (MIN_POINTS, CrossCheck, Damping, DecayWarning, OdeFit, RigTerms,
-                        RunValues, Select, cross_check, fit_ode, summarize_runs)
-from auvmodel.pipeline.experiments.decay_fit import _mean_block
-from auvmodel.pipeline.vehicle.matrix_checks import scale as similitude_scale
+from auvmodel.pipeline.experiments.decay_fit import (MIN_POINTS, CrossCheck, Damping, DecayWarning,
+                                                     OdeFit, RigTerms, cross_check, fit_ode)
 
 G_STANDARD = 9.80665                        # [m/s²]
 CLEARANCE_FACTOR = 2.0                      # warn below this many model sizes D
@@ -228,7 +222,8 @@ class Estimate:
         return out
 
 
-def _units(rig: str) -> tuple[str, str, str]:
+def rig_units(rig: str) -> tuple[str, str, str]:
+    """Units of added mass, linear and quadratic damping for a pendulum or torsion rig."""
     return (("kg", "N s/m", "N s^2/m^2") if rig == "pendulum" else
             ("kg m^2", "N m s/rad", "N m s^2/rad^2"))
 
@@ -267,14 +262,15 @@ class DecayRun:
 
     def summary(self) -> dict:
         return {"file": _display(self.angle.path), "added_mass": float(self.added_mass.value),
-                "stderr": _f(self.added_mass.stderr), "damping_linear":
+                "stderr": finite_or_none(self.added_mass.stderr), "damping_linear":
                 float(self.damping_linear.value), "damping_quadratic":
                 float(self.damping_quadratic.value), "rms": self.rms,
                 "period": self.period, "zeta": self.zeta, "amplitude": self.amplitude,
                 "u_max": self.u_max, "kc": self.kc, "n_points": self.fit.n_points}
 
 
-def _f(v):
+def finite_or_none(v):
+    """A finite value as float, else None (for YAML blocks)."""
     return None if v is None or not np.isfinite(v) else float(v)
 
 
@@ -321,9 +317,9 @@ def analyse_decay(setup: DecaySetup, track: Track | None = None, *,
     size = characteristic_length(setup) if size is None else size
     notes = notes + angle.assumptions + tank_check(setup, size, clearance_factor)
     v, se, ci = fit.values, fit.stderr, fit.ci95
-    units = _units(setup.rig)
+    units = rig_units(setup.rig)
     coupling_block, shift = _coupling(setup, rig, coupling, coupling_values)
-    est = [Estimate(float(v[k]) - (shift if k == 0 else 0.0), units[k], _f(se[k]),
+    est = [Estimate(float(v[k]) - (shift if k == 0 else 0.0), units[k], finite_or_none(se[k]),
                     None if not np.isfinite(se[k]) else
                     (float(ci[k, 0]) - (shift if k == 0 else 0.0),
                      float(ci[k, 1]) - (shift if k == 0 else 0.0)), fit.state[k])
@@ -342,9 +338,9 @@ def analyse_decay(setup: DecaySetup, track: Track | None = None, *,
     kc = u_max * check.period / size if size else None
     inputs = _inputs((setup.path, setup.format), (track.path, track.format))
     return DecayRun(setup.dof, setup.rig, *est, float(v[5]), fit.rms, float(check.period),
-                    _f(check.period_stderr), check.log_decrement, check.zeta, zeta_fit,
-                    fit.amplitude, float(u_max), kc, size, setup.rho, coupling_block, rig, angle, fit,
-                    check, tuple(notes), inputs)
+                    finite_or_none(check.period_stderr), check.log_decrement, check.zeta,
+                    zeta_fit, fit.amplitude, float(u_max), kc, size, setup.rho, coupling_block,
+                    rig, angle, fit, check, tuple(notes), inputs)
 
 
 def _coupling(setup, rig, coupling, values) -> tuple[dict, float]:
@@ -372,180 +368,3 @@ def _coupling(setup, rig, coupling, values) -> tuple[dict, float]:
     block["subtracted"] = {cross: float(values[cross]), rot: float(values[rot]),
                            "shift": float(shift)}
     return block, float(shift)
-
-
-# --- several runs ------------------------------------------------------------------------------
-
-def run_values(run: DecayRun, group_by: Literal["u_max", "amplitude"] = "u_max"
-               ) -> RunValues:
-    return RunValues(run.added_mass.value, run.rms, getattr(run, group_by), run.kc,
-                     _display(run.angle.path))
-
-
-def scale_added_mass(value: float, dof: str, ratio: float, rho_model: float | None = None,
-                     rho_full: float | None = None) -> float:
-    """A diagonal added mass [kg] or inertia [kg m²] of ``dof`` scaled by similitude:
-    R³ translation, R⁵ rotation and the density ratio (seed 002 Table 7, eq. 14);
-    ``ratio`` = L_full / L_model."""
-    k = DOFS.index(dof)
-    m = np.zeros((6, 6))
-    m[k, k] = value
-    return float(similitude_scale(m, ratio, rho_model, rho_full)[k, k])
-
-
-@dataclass(frozen=True, eq=False)
-class DecayAnalysis:
-    """One DOF's free-decay result over its runs, ready for the spec (:meth:`as_block`)."""
-    dof: str
-    rig: str
-    runs: tuple[DecayRun, ...]
-    summary: dict
-    scaled: dict | None = None
-    g: float = G_STANDARD
-    assumptions: tuple[str, ...] = field(default=())
-
-    def isclose(self, other: "DecayAnalysis", rtol: float = 1e-9) -> bool:
-        return len(self.runs) == len(other.runs) and all(
-            a.isclose(b, rtol) for a, b in zip(self.runs, other.runs))
-
-    def as_block(self) -> dict:
-        units = _units(self.rig)
-        nominal = self.summary["nominal"]
-        ref = self.runs[0]
-        if len(self.runs) == 1:
-            am = ref.added_mass.block()
-        else:
-            am = {"value": nominal["mean"], "unit": units[0], "rule": nominal["rule"]}
-            if "std" in nominal:
-                am.update({"stderr": nominal["std"] / math.sqrt(nominal["n"]),
-                           "ci95": nominal["ci95"]})
-
-        def mean_est(name):
-            vals = [getattr(r, name) for r in self.runs]
-            if len(vals) == 1:
-                return dict(vals[0].block(), scale="model")
-            return dict(_mean_block([v.value for v in vals]), unit=vals[0].unit,
-                        scale="model", value=float(np.mean([v.value for v in vals])))
-        periods = [r.period for r in self.runs]
-        block = {
-            "kind": "free-decay", "dof": self.dof, "rig": self.rig,
-            "added_mass": am,
-            "damping_linear": mean_est("damping_linear"),
-            "damping_quadratic": mean_est("damping_quadratic"),
-            "rms": {"value": float(np.mean([r.rms for r in self.runs])), "unit": "rad"},
-            "period": {"value": float(np.mean(periods)), "unit": "s",
-                       "from": "zero crossings"},
-            "zeta": {"log_decrement": _f(np.mean([r.zeta for r in self.runs
-                                                  if r.zeta is not None]) if any(
-                         r.zeta is not None for r in self.runs) else None),
-                     "fit_linear": float(np.mean([r.zeta_fit for r in self.runs]))},
-            "coupling": ref.coupling,
-            "runs": [r.summary() for r in self.runs],
-            "per_amplitude": self.summary["per_amplitude"],
-            "all_runs": self.summary["all_runs"],
-            "trend": self.summary["trend"],
-            "select": self.summary["select"],
-            "kc_length": {"value": _f(ref.size), "unit": "m",
-                          "what": "equivalent-sphere diameter (6V/pi)^(1/3) unless given"},
-            "fluid": {"g": self.g},
-            "uncertainty": "Jacobian covariance of the ODE fit (track noise only; setup "
-                           "inertia, restoring moment and l are taken as exact)",
-            "assumptions": sorted(set(a for r in self.runs for a in r.assumptions)
-                                  | set(self.assumptions)),
-            "inputs": [i for r in self.runs for i in r.inputs],
-        }
-        if self.scaled is not None:
-            block["scaled"] = self.scaled
-        return _plain(block)
-
-
-def _plain(v):
-    """Builtin types only (YAML-able): numpy scalars → float/int, tuples → lists."""
-    if isinstance(v, dict):
-        return {str(k): _plain(x) for k, x in v.items()}
-    if isinstance(v, (list, tuple, np.ndarray)):
-        return [_plain(x) for x in v]
-    if isinstance(v, (bool, np.bool_)):
-        return bool(v)
-    if isinstance(v, (int, np.integer)):
-        return int(v)
-    if isinstance(v, (float, np.floating)):
-        return float(v)
-    return v
-
-
-def analyse_runs(runs: Sequence[DecayRun], *, select: Select = "all",
-                 group_by: Literal["u_max", "amplitude"] = "u_max", tolerance: float = 0.05,
-                 ratio: float | None = None, rho_full: float | None = None,
-                 panel_value: float | None = None, g: float = G_STANDARD) -> DecayAnalysis:
-    """Combine the runs of one DOF; with ``ratio`` (L_full/L_model) scale the nominal added
-    mass to full size (density ratio when ``rho_full`` is given) and compare it with a
-    full-scale ``panel_value`` as |panel − experiment| / experiment (seed 002 Table 9).
-    Damping is not scaled (it stays at model scale)."""
-    if not runs:
-        raise FitError("no decay runs to combine")
-    dofs = {r.dof for r in runs}
-    if len(dofs) > 1:
-        raise FitError(f"the runs are of different DOFs ({', '.join(sorted(dofs))})")
-    summary = summarize_runs([run_values(r, group_by) for r in runs], select, tolerance)
-    scaled = None
-    if ratio is not None:
-        rho_model = runs[0].rho
-        value = summary["nominal"]["mean"]
-        full = scale_added_mass(value, runs[0].dof, ratio, rho_model if rho_full else None,
-                                rho_full)
-        k = 5 if runs[0].dof in ROTATIONAL else 3
-        scaled = {"value": full, "unit": _units(runs[0].rig)[0], "ratio": float(ratio),
-                  "exponent": k, "density_ratio": (rho_full / rho_model) if rho_full else 1.0,
-                  "model_value": value, "damping": "not scaled (model scale)"}
-        if panel_value is not None:
-            scaled["panel"] = {"value": float(panel_value), "percent_difference":
-                               100 * abs(panel_value - full) / abs(full)}
-    return DecayAnalysis(runs[0].dof, runs[0].rig, tuple(runs), summary, scaled, g)
-
-
-# --- seed 002 Table 9 ----------------------------------------------------------------------------
-
-SEED002_SCALE = {"surge": 0.580, "sway": 1.489, "heave": 3.069, "yaw": 0.008}  # Table 9/8a–d
-SEED002_WAMIT = {"surge": 21.140, "sway": 51.700, "heave": 92.450, "yaw": 2.303}  # Table 9
-SEED002_PRINTED = {"surge": 2.0, "sway": 6.0, "heave": 19.0, "yaw": 677.0}      # [%]
-SEED002_RATIO = 10 / 3                      # its numbers; the text prints 3.33
-
-
-@dataclass(frozen=True)
-class Table9Row:
-    dof: str
-    scale_value: float                      # [kg] or [kg m²], model scale
-    exponent: int                           # R^k
-    full_scale: float
-    wamit: float
-    percent: float                          # |WAMIT − experiment| / experiment [%]
-    paper_percent: float
-    note: str = ""
-
-
-def seed002_table9(yaw_exponent: Literal[3, 5] = 5, ratio: float = SEED002_RATIO
-                   ) -> tuple[Table9Row, ...]:
-    """Seed 002 Table 9: the scale-model added masses scaled up by similitude and compared
-    with WAMIT as |WAMIT − experiment| / experiment.
-
-    ``yaw_exponent=5`` is the paper's own rule (Table 7, eq. 14: rotation–rotation R⁵) and
-    gives about 30 %; ``yaw_exponent=3`` reproduces the printed 677 %, which came from
-    scaling the added inertia like a mass.  Surge, sway and heave (R³) give 2, 6 and 19 %
-    with R = 10/3 (0.580·(10/3)³ = 21.48, the printed scale-up).
-    """
-    rows = []
-    for dof, value in SEED002_SCALE.items():
-        if dof == "yaw" and yaw_exponent == 3:
-            full, k = value * ratio ** 3, 3
-            note = ("the paper's yaw row: the added inertia scaled with R³ like a mass; by "
-                    "its own Table 7 rule it scales with R⁵")
-        else:
-            full = scale_added_mass(value, dof, ratio)
-            k = 5 if dof in ROTATIONAL else 3
-            note = ("R⁵ (Table 7, eq. 14): the paper printed 677 % because it used R³"
-                    if dof == "yaw" else "")
-        wamit = SEED002_WAMIT[dof]
-        rows.append(Table9Row(dof, value, k, full, wamit, 100 * abs(wamit - full) / full,
-                              SEED002_PRINTED[dof], note))
-    return tuple(rows)

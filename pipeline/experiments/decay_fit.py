@@ -22,10 +22,9 @@ interpolation between frames, slope of crossing time against crossing index),
 """
 from __future__ import annotations
 
-import math
 import warnings
 from dataclasses import dataclass
-from typing import Literal, Sequence
+from typing import Literal
 
 import numpy as np
 from scipy import integrate, optimize, signal, stats
@@ -33,7 +32,6 @@ from scipy import integrate, optimize, signal, stats
 from auvmodel.parsers.errors import AuvModelWarning, FitError, FitWarning
 
 Damping = Literal["both", "linear", "quadratic"]
-Select = Literal["all", "lowest-error"]
 PARAMETERS = ("added_mass", "damping_linear", "damping_quadratic", "theta0", "omega0",
               "offset")
 MIN_POINTS = 12                 # finite frames a decay fit needs (6 parameters, 2 per each)
@@ -281,89 +279,3 @@ def _solve(t, theta, rig, guess, scale, active) -> _Solution:
         down[k] -= h
         jac[:, k] = (residual(up) - residual(down)) / (2 * h)
     return _Solution(phys(res.x), residual(res.x), jac)
-
-
-# --- several runs ------------------------------------------------------------------------------
-
-@dataclass(frozen=True)
-class RunValues:
-    """What the run summary needs of one run (a DecayRun, or a published table row)."""
-    added_mass: float
-    rms: float
-    group_value: float                       # speed or amplitude the runs are grouped by
-    kc: float | None = None
-    label: str = ""
-
-
-def _groups(values: Sequence[float], tolerance: float) -> list[list[int]]:
-    order = np.argsort(values)
-    groups: list[list[int]] = []
-    for k in order:
-        if groups and abs(values[k] - values[groups[-1][0]]) <= tolerance * abs(
-                values[groups[-1][0]]):
-            groups[-1].append(int(k))
-        else:
-            groups.append([int(k)])
-    return groups
-
-
-def _mean_block(x) -> dict:
-    x = np.asarray(x, float)
-    n = len(x)
-    out = {"mean": float(x.mean()), "n": n}
-    if n > 1:
-        sd = float(x.std(ddof=1))
-        half = float(stats.t.ppf(0.975, n - 1)) * sd / math.sqrt(n)
-        out.update({"std": sd, "spread_percent": 100 * sd / abs(x.mean()),
-                    "ci95": [out["mean"] - half, out["mean"] + half],
-                    "range": [float(x.min()), float(x.max())]})
-    return out
-
-
-def summarize_runs(runs: Sequence[RunValues], select: Select = "all",
-                   tolerance: float = 0.05) -> dict:
-    """Per-group means (groups: ``group_value`` within ``tolerance`` relative), the all-run
-    mean and spread, the trend with KC (or with the group value when KC is unknown), and the
-    nominal: the all-run mean, or with ``select="lowest-error"`` seed 002's rule, the group
-    of lowest mean RMS (DecayWarning: it hides the amplitude dependence)."""
-    if not runs:
-        raise FitError("no decay runs to summarise")
-    am = np.array([r.added_mass for r in runs])
-    groups = []
-    for idx in _groups([r.group_value for r in runs], tolerance):
-        g = _mean_block(am[idx])
-        g.update({"group_value": float(np.mean([runs[k].group_value for k in idx])),
-                  "rms_mean": float(np.mean([runs[k].rms for k in idx])),
-                  "runs": [runs[k].label or str(k) for k in idx]})
-        kcs = [runs[k].kc for k in idx]
-        if all(v is not None for v in kcs):
-            g["kc"] = float(np.mean(kcs))
-        groups.append(g)
-    all_runs = _mean_block(am)
-    use_kc = all(r.kc is not None for r in runs)
-    xs = np.array([r.kc if use_kc else r.group_value for r in runs], float)
-    trend = {"against": "KC" if use_kc else "group value"}
-    if len(np.unique(xs)) >= 2:
-        res = stats.linregress(xs, am)
-        change = res.slope * (xs.max() - xs.min()) / abs(am.mean())
-        trend.update({"slope": float(res.slope), "slope_stderr": float(res.stderr),
-                      "intercept": float(res.intercept),
-                      "change_percent_over_range": float(100 * change),
-                      "between_groups_percent": float(100 * (max(g["mean"] for g in groups)
-                                                             - min(g["mean"] for g in groups))
-                                                      / abs(am.mean()))})
-    nominal = dict(all_runs, rule="all-run mean")
-    if select == "lowest-error":
-        best = min(groups, key=lambda g: g["rms_mean"])
-        nominal = dict(best, rule="lowest-error group (seed 002 Tables 8a–d)")
-        dev = 100 * (best["mean"] - all_runs["mean"]) / abs(all_runs["mean"])
-        nominal["differs_from_all_runs_percent"] = float(dev)
-        if len(groups) > 1:
-            warnings.warn(f"the lowest-error group's added mass {best['mean']:.4g} differs by "
-                          f"{dev:+.1f} % from the all-run mean {all_runs['mean']:.4g}: the "
-                          "selection hides the amplitude dependence", DecayWarning,
-                          stacklevel=2)
-    elif select != "all":
-        raise ValueError(f"select must be 'all' or 'lowest-error', not {select!r}")
-    return {"per_amplitude": groups, "all_runs": all_runs, "trend": trend,
-            "nominal": nominal, "select": select}

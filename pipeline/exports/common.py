@@ -19,6 +19,7 @@ Common to every export (conversions are stated in each module):
 """
 from __future__ import annotations
 
+import importlib
 import json
 import warnings
 from dataclasses import dataclass, field
@@ -30,12 +31,13 @@ import numpy as np
 from auvmodel.parsers.errors import AuvModelError, AuvModelWarning
 from auvmodel.parsers.records import DOFS
 
+from auvmodel.pipeline.exports import KINDS as EXPORT_KINDS
 from auvmodel.pipeline.core.atomic import write_atomic
 from auvmodel.pipeline.vehicle.matrix_checks import definiteness, symmetry
 from auvmodel.pipeline.vehicle.rigid_body import transform_h
 
 ExportKind = Literal["gz-sim", "uuv", "mss-mat", "json"]
-KINDS: tuple[str, ...] = ("gz-sim", "uuv", "mss-mat", "json")
+KINDS: tuple[str, ...] = tuple(EXPORT_KINDS)
 # FRD ↔ FLU for a 6-vector of DOFs; P_FLU = T·P_FRD·T, r_FLU = (x, −y, −z)
 T_FLU = np.diag([1.0, -1.0, -1.0, 1.0, -1.0, -1.0])
 TOL = 1e-12
@@ -273,16 +275,10 @@ def export_json(spec: dict, path, *, link_origin=None) -> ExportReport:
 
 def export(spec: dict, kind: ExportKind, path, **options) -> ExportReport:
     """Write ``spec`` as ``kind`` to ``path``; options go to the kind's function."""
-    if kind == "gz-sim":
-        from auvmodel.pipeline.exports.gz_sim import export_gz as fn
-    elif kind == "uuv":
-        from auvmodel.pipeline.exports.uuv import export_uuv as fn
-    elif kind == "mss-mat":
-        from auvmodel.pipeline.exports.mss import export_mss as fn
-    elif kind == "json":
-        fn = export_json
-    else:
+    if kind not in EXPORT_KINDS:
         raise ExportError(f"unknown export kind '{kind}'", hint=f"one of {', '.join(KINDS)}")
+    module, function, _ = EXPORT_KINDS[kind]
+    fn = getattr(importlib.import_module(module), function)
     try:
         return fn(spec, Path(path), **options)
     except TypeError as exc:

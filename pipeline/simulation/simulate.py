@@ -7,6 +7,8 @@ from typing import Callable, Literal
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from auvmodel.parsers.errors import AuvModelError
+
 from auvmodel.pipeline.vehicle.plant import Vehicle, derivatives, linearise
 
 Mode = Literal["nonlinear", "compensated", "linear"]
@@ -33,8 +35,10 @@ def simulate(v: Vehicle, tau: Callable[[float], np.ndarray] | np.ndarray, durati
     ``linear`` integrates the state space linearised about ``linear_about`` (ν₀ of the
     linearisation, default the start); ``compensated`` subtracts τ_com from the thrust.
     """
-    if duration <= 0 or dt <= 0:
-        raise ValueError("duration and dt must be positive")
+    if not (duration > 0 and dt > 0 and np.isfinite(duration) and np.isfinite(dt)):
+        raise AuvModelError(f"the simulated duration and the time step must be positive "
+                            f"[s], not {duration:g} and {dt:g}",
+                            hint="give a duration longer than zero")
     tau_f = tau if callable(tau) else (lambda t, c=np.asarray(tau, float): c)
     eta0 = np.zeros(6) if eta0 is None else np.asarray(eta0, float)
     nu0 = np.zeros(6) if nu0 is None else np.asarray(nu0, float)

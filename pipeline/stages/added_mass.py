@@ -6,7 +6,8 @@ import numpy as np
 from auvmodel.parsers.errors import AuvModelError
 from auvmodel.parsers.records import DOFS
 
-from auvmodel.pipeline.added_mass.sources import AddedMassOptions, source_from_file, update_spec
+from auvmodel.pipeline.added_mass.sources import AddedMassOptions, source_from_file
+from auvmodel.pipeline.stages.added_mass_spec import update_spec
 
 
 def primitives_source(path: str, name: str | None, threshold: float):

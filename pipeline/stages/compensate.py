@@ -4,6 +4,7 @@ from __future__ import annotations
 from auvmodel.parsers.errors import SpecError
 
 from auvmodel.pipeline.core import spec as specs
+from auvmodel.pipeline.core.ownership import put_block
 from auvmodel.pipeline.control.compensator import Coeffs, CompensatorError, as_block, design
 
 OWNER = "compensate"
@@ -65,6 +66,6 @@ def compensate(spec: dict | None, dof: str, speed_range: tuple[float, float],
     block["owner"] = OWNER
     block["source"] = {"nominal": "command line" if nominal is not None else
                        f"damping.{dof}.nominal", "model": model_name or "command line"}
-    out.setdefault("compensator", {})[dof] = block
+    out = put_block(out, "compensator", dof, block, OWNER)
     specs.record_command(out, command, [])
     return out, result

@@ -9,7 +9,9 @@ from auvmodel.parsers.errors import AuvModelError
 from auvmodel.parsers.records import DOFS
 
 from auvmodel.pipeline.core import spec as specs
-from auvmodel.pipeline.experiments.decay import analyse_decay, analyse_runs
+from auvmodel.pipeline.core.ownership import put_block
+from auvmodel.pipeline.experiments.decay import analyse_decay
+from auvmodel.pipeline.experiments.decay_runs import analyse_runs
 
 OWNER = "experiment"
 
@@ -38,15 +40,12 @@ def experiment_decay(tracks: list[str], setup_path: str, spec: dict | None, comm
     analysis = analyse_runs(runs, select=select, ratio=ratio, rho_full=rho_full,
                             panel_value=panel)
     out = spec if spec is not None else specs.new_spec()
-    block = out.setdefault("added_mass", {"sources": {}})
-    exps = block.setdefault("experiments", {})
-    old = exps.get(source)
-    if old is not None and old.get("owner") != OWNER:
-        raise AuvModelError(f"added-mass experiment '{source}' belongs to `auvmodel "
-                            f"{old.get('owner')}`", hint="name this one with --source")
-    exps[source] = dict(specs.plain(analysis.as_block()), owner=OWNER,
-                        note="one DOF of added mass: kept beside the matrix, compared with "
-                             "it, not merged into it; its damping is at model scale")
+    if "added_mass" not in out:
+        out = {**out, "added_mass": {"sources": {}}}
+    out = put_block(out, "added_mass.experiments", source, dict(
+        specs.plain(analysis.as_block()), owner=OWNER,
+        note="one DOF of added mass: kept beside the matrix, compared with it, not merged "
+             "into it; its damping is at model scale"), OWNER)
     specs.record_command(out, command, [])
     return out, analysis
 

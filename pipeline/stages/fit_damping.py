@@ -6,6 +6,7 @@ re-merges every DOF it touched.  The CLI's ``fit-damping`` is one call of ``fit_
 """
 from __future__ import annotations
 
+import copy
 import os
 from dataclasses import dataclass, field, replace
 
@@ -20,6 +21,7 @@ from auvmodel.pipeline.core import spec as specs
 from auvmodel.pipeline.stages import damping_merge
 from auvmodel.pipeline.damping.convergence import Criteria
 from auvmodel.pipeline.damping.fit import DampingFit, DirectionFit, fit_sweep
+from auvmodel.pipeline.core.ownership import put_block
 from auvmodel.pipeline.core.provenance import InputFile, display_path
 from auvmodel.pipeline.damping.sweep import (DragSweep, dofs_in_table, require_moment_point,
                     sweep_from_file, sweep_from_table)
@@ -245,6 +247,7 @@ def update_spec(spec: dict | None, results: list[SourceResult], command: str,
             reference_point = _reference_from_inputs(results)
         spec = specs.new_spec(vehicle, rho, None, reference_point)
     else:
+        spec = copy.deepcopy(spec)               # the caller's spec is never changed
         specs.require_same_fluid(spec, spec_rho, command)
         if spec_rho is not None:
             spec["fluid"]["rho"] = spec_rho
@@ -252,7 +255,7 @@ def update_spec(spec: dict | None, results: list[SourceResult], command: str,
     for r in results:
         require_moment_point(r.dof, r.moment_point, ref, r.block["inputs"][0]["path"])
     for r in results:
-        specs.put_damping_source(spec, r.dof, r.name, r.block, owner)
+        spec = put_block(spec, f"damping.{r.dof}", r.name, r.block, owner)
     for dof in dict.fromkeys(r.dof for r in results):
         damping_merge.remerge(spec, dof)
     specs.record_command(spec, command, assumptions)
@@ -285,6 +288,7 @@ def fit_damping(files: list[str], opts: FitDampingOptions, spec: dict | None, co
 def merge_spec(spec: dict, dofs: list[str] | None, weights: dict[str, float] | None,
                command: str) -> dict:
     """``auvmodel merge``: re-merge the DOFs of a spec, optionally with new weights."""
+    spec = copy.deepcopy(spec)
     todo = dofs or list(spec["damping"])
     for dof in todo:
         if dof not in spec["damping"]:

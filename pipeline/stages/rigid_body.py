@@ -1,11 +1,15 @@
 """``rigid-body``: the spec's rigid-body block, which every command that needs M_RB reads."""
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 
 from auvmodel.parsers.errors import SpecError
 
 from auvmodel.pipeline.core import spec as specs
+from auvmodel.pipeline.core.ownership import put_block
+from auvmodel.pipeline.stages.added_mass_spec import refresh_totals
 from auvmodel.pipeline.vehicle.rigid_body import RigidBody, about_reference, inertia_tensor, mass_matrix
 
 OWNER = "rigid-body"
@@ -44,7 +48,8 @@ def rigid_body_block(mass: float, r_g, moments, products=(0.0, 0.0, 0.0),
 
 
 def put_rigid_body(spec: dict | None, command: str, rho=None, g=None, **kwargs) -> dict:
-    out = spec if spec is not None else specs.new_spec()
+    """A new spec with the rigid-body block (and the fluid's ρ, g where the spec had none)."""
+    out = copy.deepcopy(spec) if spec is not None else specs.new_spec()
     fluid = out["fluid"]
     for key, value in (("rho", rho), ("g", g)):
         if value is not None:
@@ -52,11 +57,8 @@ def put_rigid_body(spec: dict | None, command: str, rho=None, g=None, **kwargs) 
                 raise SpecError(f"--{key} {value:g} disagrees with the spec's fluid {key} = "
                                 f"{fluid[key]:g}", hint="drop the option or start a new spec")
             fluid[key] = value
-    old = out.get("rigid_body")
-    if old and old.get("owner") not in (None, OWNER):
-        raise SpecError(f"the rigid-body block belongs to `auvmodel {old['owner']}`")
-    out["rigid_body"] = rigid_body_block(rho=fluid.get("rho"), g=fluid.get("g"), **kwargs)
-    from auvmodel.pipeline.added_mass.sources import refresh_totals
+    out = put_block(out, "rigid_body", None,
+                    rigid_body_block(rho=fluid.get("rho"), g=fluid.get("g"), **kwargs), OWNER)
     refresh_totals(out)
     specs.record_command(out, command, [])
     return out

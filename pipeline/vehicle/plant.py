@@ -98,6 +98,26 @@ def damping_force(v: Vehicle, nu, compensated: bool = False) -> np.ndarray:
     return (v.linear + v.quadratic * np.abs(nu)) * nu
 
 
+def damping_matrix(v: Vehicle, nu) -> np.ndarray:
+    """D(ν) = diag(D_L + D_Q|ν|), 6×6 [N s/m | N m s/rad], the matrix of the spec's damping
+    law τ_damp = −D(ν)ν (diagonal linear + quadratic viscous damping, Fossen 2021 ch. 6);
+    D(ν)ν is :func:`damping_force`."""
+    nu = np.asarray(nu, float)
+    return np.diag(v.linear + v.quadratic * np.abs(nu))
+
+
+def coriolis_matrix(v: Vehicle, nu) -> np.ndarray:
+    """C(ν) = C_RB(ν) + C_A(ν), 6×6 (Fossen 2021 eqs. 3.60 and 6.43), the Coriolis and
+    centripetal matrix used by :func:`derivatives`."""
+    return coriolis(v.body, nu) + added_coriolis(v.added_mass, nu)
+
+
+def restoring_force(v: Vehicle, eta) -> np.ndarray:
+    """g(η) of the vehicle's weight and buoyancy [N | N m] (Fossen 2021 eq. 4.6);
+    τ_restoring = −g(η).  Zero when the spec lacks W or B (recorded in ``v.assumptions``)."""
+    return restoring(eta, v.weight, v.buoyancy, v.body.r_g, v.body.r_b)
+
+
 def compensation(v: Vehicle, nu) -> np.ndarray:
     """τ_com per compensated DOF (seed 000 eq. 21); zero elsewhere."""
     nu = np.asarray(nu, float)
