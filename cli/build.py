@@ -5,7 +5,7 @@ import sys
 
 import click
 
-from .common import command_line, guarded
+from .common import EXIT_GATE_FAILED, command_line
 
 
 @click.command("build")
@@ -14,7 +14,6 @@ from .common import command_line, guarded
               type=click.Path(file_okay=False), help="Where the spec, exports and report go.")
 @click.option("--schema", "show_schema", is_flag=True,
               help="Print the manifest's keys (section, type, default, unit) and exit.")
-@guarded
 def build(manifest, outdir, show_schema):
     """Every stage from a vehicle manifest: spec, plots, exports and a report.
 
@@ -35,4 +34,4 @@ def build(manifest, outdir, show_schema):
         click.echo(f"gate {'pass' if g['passed'] else 'FAIL'}: {g['name']}: {g['detail']}",
                    err=True)
     if not result.gates_passed:
-        sys.exit(3)
+        sys.exit(EXIT_GATE_FAILED)

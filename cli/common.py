@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import contextlib
-import functools
 import shlex
 import sys
 import warnings
@@ -48,15 +47,6 @@ def error_boundary():
         sys.exit(EXIT_BAD_INPUT)
     finally:
         warnings.showwarning = old
-
-
-def guarded(func):
-    """The error boundary around one command called on its own (outside the group)."""
-    @functools.wraps(func)
-    def wrapper(*args, **kwargs):
-        with error_boundary():
-            return func(*args, **kwargs)
-    return wrapper
 
 
 def write_output(text: str, out: str | None) -> None:

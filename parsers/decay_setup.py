@@ -147,7 +147,7 @@ def _block(doc, data, key, allowed, dims, required=()):
     return {k: _value(doc, v, (key, k), dims.get(k)) for k, v in raw.items()}
 
 
-def read_decay_setup(path: str | Path, **_ignored) -> DecaySetup:
+def read_decay_setup(path: str | Path) -> DecaySetup:
     """Read and validate a free-decay rig file; every error names ``path:line``."""
     doc = load(path)
     schema.version(doc, VERSION_KEY)

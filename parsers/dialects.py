@@ -93,7 +93,7 @@ def _report_sniff(lines: list[str]) -> float:
     return 1.0 if i >= 0 and _REPORT_HEADER.match(lines[i]) else 0.0
 
 
-def read_report_table(path: str | Path, units: UnitsOption = None, x_kind=None) -> ReportTable:
+def read_report_table(path: str | Path, units: UnitsOption = None) -> ReportTable:
     text = decode(read_bytes(path), path)[0]
     lines = text.splitlines()
     i = _need_header(lines, path)

@@ -22,7 +22,7 @@ _HEADER = re.compile(r"^\s*iter\s+\S")
 _CONVERGED = re.compile(r"solution is converged", re.I)
 
 
-def read_fluent_transcript(path: str | Path, **_ignored) -> ResidualHistory:
+def read_fluent_transcript(path: str | Path) -> ResidualHistory:
     """The residual table of a transcript (the one with ``continuity``, else the longest)."""
     text = read_text(path)
     tables: dict[tuple[str, ...], list[tuple[int, list[float]]]] = {}

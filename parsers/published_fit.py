@@ -44,7 +44,7 @@ def _direction(value, fail):
     return d
 
 
-def read_published_yaml(path: str | Path, **_ignored) -> PublishedFits:
+def read_published_yaml(path: str | Path) -> PublishedFits:
     doc = load(path)
     schema.version(doc, "auvmodel_published_fit")
     data = schema.mapping(doc, doc.data, allowed={"auvmodel_published_fit", "source", "kind",
@@ -84,7 +84,7 @@ def _nonneg(doc, value, *keys):
     return v
 
 
-def read_published_csv(path: str | Path, **_ignored) -> PublishedFits:
+def read_published_csv(path: str | Path) -> PublishedFits:
     text = read_text(path)
     rows = list(csv.reader(io.StringIO(text)))
     header = [h.strip().lower() for h in rows[0]] if rows else []

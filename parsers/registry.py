@@ -4,14 +4,20 @@ Each format module registers itself at import time (meshio's ``register_format``
 Detection never tries every reader and swallows failures: an explicit ``--format`` wins,
 then a suffix that only one format claims, then the sniffers of the candidates (which read
 only the first few KB); anything else is an error that lists the known formats.
+
+A reader names the options it takes as keyword parameters, never a ``**kwargs`` catch-all
+that would swallow a misspelt or misplaced option; :func:`read` passes a reader only the
+options it takes and refuses the others with an error naming the format.
 """
 from __future__ import annotations
 
+import inspect
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 from typing import Any, Callable
 
-from .errors import FormatDetectionError
+from .errors import FormatDetectionError, ParseError
 from .textfile import head_lines
 
 Sniffer = Callable[[list[str]], float]
@@ -34,6 +40,8 @@ def register_format(name: str, suffixes: tuple[str, ...], reader: Callable[..., 
                     sniffer: Sniffer | None = None, *, description: str, family: str) -> None:
     if name in _FORMATS:
         raise RuntimeError(f"format {name!r} registered twice")
+    if reader_options(reader) is None:
+        raise RuntimeError(f"the reader of format {name!r} takes **kwargs: name its options")
     _FORMATS[name] = Format(name, tuple(s.lower() for s in suffixes), reader, sniffer,
                             description, family)
 
@@ -83,18 +91,44 @@ def detect(path: str | Path, families: tuple[str, ...] | None = None) -> Format:
         hint=f"name one with --format: {', '.join(sorted(f.name for f in pool))}")
 
 
+@lru_cache(maxsize=None)
+def reader_options(reader: Callable[..., Any]) -> tuple[str, ...] | None:
+    """The keyword options a reader takes (its parameters after the path), or None when it
+    has a ``**kwargs`` catch-all."""
+    params = list(inspect.signature(reader).parameters.values())[1:]
+    if any(p.kind is p.VAR_KEYWORD for p in params):
+        return None
+    return tuple(p.name for p in params if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY))
+
+
 def read(path: str | Path, format: str | None = None, families: tuple[str, ...] | None = None,
          **options) -> Any:
-    """Read a file with its detected (or the named) format."""
+    """Read a file with its detected (or the named) format.
+
+    ``options`` go to the format's reader.  One given as ``None`` counts as not given (a
+    caller passes its optional settings on unchanged); any other option the reader does not
+    take is refused with a :class:`ParseError` naming the format and the options it takes.
+    """
     fmt = get_format(format) if format else detect(path, families)
     if families is not None and fmt.family not in families:
         raise FormatDetectionError(f"format '{fmt.name}' holds {fmt.family}, not "
                                    f"{' or '.join(families)}", path)
-    return fmt.reader(path, **options)
+    given = {k: v for k, v in options.items() if v is not None}
+    takes = reader_options(fmt.reader)
+    if takes is not None:
+        refused = sorted(k for k in given if k not in takes)
+        if refused:
+            names = ", ".join(f"'{k}'" for k in refused)
+            plural = "s" if len(refused) > 1 else ""
+            raise ParseError(f"format '{fmt.name}' takes no option{plural} {names}", path,
+                             hint=(f"its options are {', '.join(takes)}" if takes else
+                                   "it takes no options"))
+    return fmt.reader(path, **given)
 
 
 def _load_all() -> None:
     # Importing the format modules registers them; kept here so that `import
     # auvmodel.parsers.registry` alone gives the full registry.
-    from . import (decay_setup, dialects, fluent_transcript, mcc, published_fit,  # noqa: F401
-                   sweepfile, thrust, timing, timing_events, tracks, wamit)
+    from . import (decay_setup, dialects, fluent_transcript, mcc, mesh_table,  # noqa: F401
+                   published_fit, sweepfile, thrust, thrust_schedule, timing, timing_events,
+                   tracks, wamit, waypoints)

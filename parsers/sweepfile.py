@@ -23,6 +23,7 @@ source name, density, units and conventions apply to.  Paths are relative to the
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Mapping
 
 from . import schema
 from .errors import ParseError, UnitError
@@ -84,7 +85,13 @@ def valid_axes(axes: str) -> bool:
     return det == 1
 
 
-def read_sweep_file(path: str | Path, **_ignored) -> SweepFile:
+def read_sweep_file(path: str | Path, *, units: Mapping[str, str] | str | None = None
+                    ) -> SweepFile:
+    """Read a sweep file (see the module docstring).
+
+    ``units`` are column units for the run files given by the caller (``--units``): they
+    override the file's ``units:``, and a single unit (``si``) stands for every column.
+    """
     doc = load(path)
     schema.version(doc, "auvmodel_sweep")
     data = schema.mapping(doc, doc.data, allowed=TOP_KEYS)
@@ -108,7 +115,11 @@ def read_sweep_file(path: str | Path, **_ignored) -> SweepFile:
     if unit is None or unit.dimension not in ("velocity", "angular_velocity"):
         raise doc.error(f"speed_unit {speed_unit!r} is not a speed or angular rate",
                         "speed_unit")
-    units = schema.mapping(doc, data.get("units") or {}, "units")
+    column_units = {str(k): str(v) for k, v in
+                    schema.mapping(doc, data.get("units") or {}, "units").items()}
+    if units is not None:
+        column_units.update({"*": units} if isinstance(units, str) else
+                            {str(k): str(v) for k, v in units.items()})
     convergence = schema.mapping(doc, data.get("convergence") or {}, "convergence",
                                  allowed=CONVERGENCE_KEYS)
     convergence = {k: schema.number(doc, v, "convergence", k, positive=True)
@@ -139,7 +150,7 @@ def read_sweep_file(path: str | Path, **_ignored) -> SweepFile:
                              residuals, bool(run.get("force", False)),
                              _time_window(doc, run.get("time_window"), "runs", i)))
     return SweepFile(str(path), str(data["source"]), dof, data.get("code"), rho, conventions,
-                     unit.symbol, data.get("column"), {str(k): str(v) for k, v in units.items()},
+                     unit.symbol, data.get("column"), column_units,
                      tuple(runs), convergence, str(data.get("kind", "cfd")), table,
                      _time_window(doc, data.get("time_window")))
 

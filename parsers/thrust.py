@@ -140,8 +140,7 @@ class ThrustTable:
                    for a, b in zip(self.curves, other.curves))
 
 
-def read_thrust_table(path: str | Path, thrust_deduction: float | None = None,
-                      **_ignored) -> ThrustTable:
+def read_thrust_table(path: str | Path, thrust_deduction: float | None = None) -> ThrustTable:
     """Read a bollard-thrust CSV (see the module docstring); values in SI."""
     path = str(path)
     lines = ex.file_lines(path)

@@ -176,8 +176,8 @@ def _frames(col, lines, path, name) -> np.ndarray:
 
 # --- Tracker (Open Source Physics) data export -----------------------------------------------
 
-def read_tracker(path: str | Path, unit: str | None = None, y_up: bool | None = None,
-                 **_ignored) -> TrackSet:
+def read_tracker(path: str | Path, unit: str | None = None, y_up: bool | None = None
+                 ) -> TrackSet:
     """Tracker File ▸ Export ▸ Data: a track-name line and a column line (or a ``#multi:``
     line, a track-name row and a column row), then rows; tab, comma, semicolon or space
     delimited, decimal point or comma."""
@@ -237,8 +237,8 @@ def _sniff_tracker(lines: list[str]) -> float:
 
 # --- Tracker AutoTracker match table (name_position groups) --------------------------------------
 
-def read_autotracker(path: str | Path, unit: str | None = None, y_up: bool | None = None,
-                     **_ignored) -> TrackSet:
+def read_autotracker(path: str | Path, unit: str | None = None, y_up: bool | None = None
+                     ) -> TrackSet:
     """Groups of ``frame,score,x_target,y_target`` under ``<name>_position``, separated by
     an empty column; rows where the match was lost have empty x and y."""
     path = str(path)
@@ -281,8 +281,8 @@ def _sniff_autotracker(lines: list[str]) -> float:
 
 # --- DLTdv xypts ---------------------------------------------------------------------------
 
-def read_dltdv(path: str | Path, unit: str | None = None, y_up: bool | None = None,
-               **_ignored) -> TrackSet:
+def read_dltdv(path: str | Path, unit: str | None = None, y_up: bool | None = None
+               ) -> TrackSet:
     """DLTdv ``*xypts.csv``: ``ptN_camM_X,ptN_camM_Y`` pairs, row k = frame k (from 1),
     pixel coordinates, ``NaN`` where a point was not digitised."""
     path = str(path)
@@ -318,8 +318,8 @@ def _sniff_dltdv(lines: list[str]) -> float:
 
 # --- plain frame,x,y ---------------------------------------------------------------------------
 
-def read_plain_track(path: str | Path, unit: str | None = None, y_up: bool | None = None,
-                     **_ignored) -> TrackSet:
+def read_plain_track(path: str | Path, unit: str | None = None, y_up: bool | None = None
+                     ) -> TrackSet:
     """``frame,x,y`` (any order, optional ``t`` [s] and units such as ``x (px)``); ``#``
     comment lines may say ``y_up: true`` and ``unit: px``; the track is named after the file."""
     path = str(path)

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 FAMILIES = {"table", "report", "residuals", "sweep-file", "published-fit", "added-mass",
             "wamit-out", "hydrostatics", "mesh", "thrust-table", "timing-log", "track",
-            "decay-setup"}
+            "decay-setup", "mesh-study", "waypoints", "thrust-schedule"}
 
 SAMPLES = {
     # CFD drag exports
@@ -50,6 +50,12 @@ SAMPLES = {
     "decay-setup": ("auvmodel_decay_setup: 1\ndof: yaw\nrig: torsion\nfluid: {rho: 1025.0}\n"
                     "frame_rate: 30\nspring: {torsion_constant: 0.12}\nmodel: {mass: 0.6}\n",
                     ".yaml"),
+    # CFD studies and simulation inputs
+    "mesh-study": ("face size (m),cells (-),drag (N)\n0.02,5062880,2108.3\n0.025,4493577,2105.168\n"
+                   "0.1,abnormal,/\n", ".csv"),
+    "waypoints": ("# two legs\nx (m),y (m)\n0,0\n20,0\n20,10\n", ".csv"),
+    "thrust-schedule": ("t (s),X (N),Y (N),Z (N),K (N m),M (N m),N (N m)\n0,5,0,0,0,0,0\n"
+                        "10,0,0,0,0,0,0.5\n", ".csv"),
 }
 
 RECORD = {"starccm-report": "ReportTable", "fluent-transcript": "ResidualHistory",
@@ -59,7 +65,8 @@ RECORD = {"starccm-report": "ReportTable", "fluent-transcript": "ResidualHistory
           "thrust-table": "ThrustTable", "timing-log": "TimingLog",
           "timing-events": "TimingLog", "decay-setup": "DecaySetup",
           "tracker-text": "TrackSet", "tracker-autotracker": "TrackSet",
-          "dltdv-xypts": "TrackSet", "plain-track": "TrackSet"}
+          "dltdv-xypts": "TrackSet", "plain-track": "TrackSet", "mesh-study": "MeshTable",
+          "waypoints": "Waypoints", "thrust-schedule": "ThrustSchedule"}
 RECORD.update({f: "Table" for f in SAMPLES if f not in RECORD})
 
 # options a format needs to read its sample (no density is ever defaulted)

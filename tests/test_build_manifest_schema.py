@@ -159,7 +159,7 @@ def test_schema_lists_every_section_and_key():
     for s in SECTIONS:
         assert f"# {s.name}:" in out
         for k in s.keys:
-            assert re.search(rf"^{re.escape(s.name)}\s+{k.name}\s", out, re.M), (s.name, k.name)
+            assert re.search(rf"^{re.escape(s.name)}\s+{k.name}\s", out, re.MULTILINE), (s.name, k.name)
     rows = [line.split() for line in out.splitlines() if line.startswith("rigid_body ")]
     assert {"mass", "cg", "inertia", "products_sign", "about", "volume", "cb"} <= {
         r[1] for r in rows}

@@ -31,8 +31,15 @@ def needs_capytaine():
 
 @pytest.fixture(scope="module")
 def cache_dir(tmp_path_factory):
-    # the Green-function tabulation takes ~16 s once: reuse the configured cache when there is one
-    return os.environ.get("CAPYTAINE_CACHE_DIR") or str(tmp_path_factory.mktemp("capytaine"))
+    """The folder the commands tabulate the Green function in (capytaine's default, under
+    $CAPYTAINE_CACHE_DIR): the tabulation takes ~16 s once, so the direct solves and the
+    commands share it.  Without CAPYTAINE_CACHE_DIR, a temporary one for this module."""
+    needs_capytaine()
+    with pytest.MonkeyPatch.context() as mp:
+        if not os.environ.get("CAPYTAINE_CACHE_DIR"):
+            mp.setenv("CAPYTAINE_CACHE_DIR", str(tmp_path_factory.mktemp("capytaine")))
+        from capytaine.tools.cache_on_disk import cache_directory
+        yield cache_directory()
 
 
 @pytest.fixture(scope="module")
@@ -41,6 +48,7 @@ def near(cache_dir):
     return solve_near_surface(sphere(R, 24, 24), 1.0, H, omegas=(1.0,), cache_dir=cache_dir)
 
 
+@pytest.mark.slow
 def test_sphere_2m_below_the_surface_matches_the_image_series(near):
     rel0, rel_inf = near.relative_a0, near.relative_a_inf
     # A(0) above, A(∞) below the unbounded value, for every translation
@@ -54,6 +62,7 @@ def test_sphere_2m_below_the_surface_matches_the_image_series(near):
     assert np.isnan(rel0[3]) and np.isnan(rel_inf[3])
 
 
+@pytest.mark.slow
 def test_matrices_are_symmetric_positive_and_damping_is_at_finite_frequency_only(near):
     for a in (near.a0, near.a_inf, near.a_omega[0], near.unbounded):
         assert a.shape == (6, 6)
@@ -65,6 +74,7 @@ def test_matrices_are_symmetric_positive_and_damping_is_at_finite_frequency_only
     assert near.unbounded_symmetry == "none" and near.panels == 576
 
 
+@pytest.mark.slow
 def test_the_block_is_plain_and_records_the_cache(near, cache_dir):
     block = json.loads(json.dumps(near.as_block()))
     for key in ("depth_m", "rho_kg_m3", "rotation_center_m", "axes", "free_surface", "panels",
@@ -79,6 +89,7 @@ def test_the_block_is_plain_and_records_the_cache(near, cache_dir):
     assert any(f.endswith(".npz") for f in os.listdir(cache_dir))
 
 
+@pytest.mark.slow
 def test_the_depth_study_converges(cache_dir):
     needs_capytaine()
     study = depth_study(sphere(R, 24, 24), 1.0, [20.0, 2.0, 5.0, 10.0, 3.0], tolerance=0.01,
@@ -124,14 +135,15 @@ def test_bad_frequencies_and_study_arguments_are_refused():
         depth_study(sphere(R, 8, 8), 1000.0, [2.0], tolerance=0.0)
 
 
-def test_depth_commands(tmp_path):
+@pytest.mark.slow
+def test_depth_commands(tmp_path, cache_dir):
     pytest.importorskip("capytaine", reason="the bem extra (capytaine) is not installed in "
                         "this environment; `make test` runs it in .venv-bem")
     import yaml
     from click.testing import CliRunner
     from auvmodel.cli.main import cli
     from auvmodel.pipeline.added_mass.mesh_shapes import sphere
-    mesh = sphere(1.0, 16, 16)
+    mesh = sphere(1.0, 8, 8)        # plumbing only: 64 panels (the physics is tested above)
     rows = ["sphere", "1.0 9.80665", "0 0", str(len(mesh.faces))]
     for face in mesh.faces:
         rows += [" ".join(f"{c:.12g}" for c in mesh.vertices[k]) for k in face]

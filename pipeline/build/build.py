@@ -117,12 +117,10 @@ def _damping(m: Manifest, spec: dict, command: str) -> dict:
         if dof not in spec["damping"]:
             raise m.doc.error(f"override for {dof}, which has no damping source",
                               "overrides", "damping", dof)
-        spec["damping"][dof]["override"] = {"linear": float(o["linear"]),
-                                            "quadratic": float(o["quadratic"]),
-                                            "reason": str(o.get("reason", "manifest")),
-                                            "at": f"{m.path}:{m.line('overrides', 'damping', dof)}"}
         with m.stage("overrides", "damping", dof):
-            damping_merge.remerge(spec, dof)
+            damping_merge.put_override(spec, dof, o["linear"], o["quadratic"],
+                                       str(o.get("reason", "manifest")),
+                                       f"{m.path}:{m.line('overrides', 'damping', dof)}")
         specs.record_command(spec, command, [f"damping.{dof} nominal overridden by the "
                                              f"manifest: {o.get('reason', '')}"])
     return spec

@@ -101,7 +101,7 @@ def reword(text: str | None, section: Section) -> str | None:
     text = re.sub(r"\bCLI (?=--)", "", text)
     text = re.sub(r"--units '([^'=]*)=UNIT'", r"`units: {\1: UNIT}`", text)
     for cli, words in sorted(section.flags.items(), key=lambda kv: -len(kv[0])):
-        text = re.sub(re.escape(cli) + r"(?![\w-])", lambda _: words, text)
+        text = re.sub(re.escape(cli) + r"(?![\w-])", lambda _, w=words: w, text)
     text = text.replace("the command line", "the manifest")
 
     def key(m: re.Match) -> str:

@@ -1,10 +1,11 @@
 """Mesh-independence studies: relative changes, observed order, Richardson extrapolation, GCI.
 
 Input is a table of one quantity (drag) against mesh size: a face size [m], a cell count
-[-] or both.  The face size defines the refinement ratio when both are given; with cell
-counts only the representative size is h = (1/N)^(1/D), D = 3 by default (Celik et al. 2008,
-eq. 1).  A blank value or a marker (``failed``, ``abnormal``, ``/``, ``NaN``) records a
-failed run: it is reported and left out.
+[-] or both, read by :mod:`auvmodel.parsers.mesh_table` (format ``mesh-study``).  The face
+size defines the refinement ratio when both are given; with cell counts only the
+representative size is h = (1/N)^(1/D), D = 3 by default (Celik et al. 2008, eq. 1).  A
+failed run (a blank value or a marker such as ``failed``, ``abnormal``, ``/``) is reported
+and left out.
 
 The order, the extrapolated value and the grid convergence index follow the procedure of
 Celik, Ghia, Roache, Freitas, Coleman and Raad, "Procedure for Estimation and Reporting of
@@ -24,22 +25,18 @@ with a safety factor of 3 (Roache), by option.
 """
 from __future__ import annotations
 
-import csv
 import math
-import re
 import warnings
 from dataclasses import dataclass
 from typing import Any, Literal
 
-from auvmodel.parsers.errors import FitError, FitWarning, ParseError, UnitError
-from auvmodel.parsers.units import lookup
+from auvmodel.parsers import registry
+from auvmodel.parsers.errors import FitError, FitWarning, ParseError
+from auvmodel.parsers.mesh_table import MeshTable
 
 HighOrder = Literal["cap", "safety-factor"]
-MARKERS = ("failed", "fail", "abnormal", "abnormal grid", "/", "nan", "-", "--", "n/a", "na",
-           "error", "diverged")
 MIN_RATIO = 1.3                 # Celik et al. (2008): r > 1.3 recommended
 HIGH_ORDER_FACTOR = 1.5         # observed order above 1.5 x formal is not trusted
-_CELL_WORDS = ("cell", "mesh scale", "element", "count", "grid number", "mesh number")
 
 
 @dataclass(frozen=True)
@@ -239,26 +236,18 @@ def mesh_study(path: str, *, quantity: str | None = None, face_size: str | None 
     tolerance_percent : the converged range is the finest meshes, contiguous, whose value lies
         within this deviation of the reference (the selected mesh, or else the finest).
     """
-    cols, rows = read_rows(path)
+    table: MeshTable = registry.read(path, format="mesh-study", quantity=quantity,
+                                     face_size=face_size, cells=cells)
     notes: list[str] = []
-    i_h, i_n, i_q = _pick_columns(path, cols, quantity, face_size, cells)
+    by_face = table.face_size_column is not None
     valid, failed = [], []
-    for line, cells_text in rows:
-        hs = None if i_h is None else _num(path, line, cells_text, i_h, cols)
-        ns = None if i_n is None else _num(path, line, cells_text, i_n, cols)
-        q = _num(path, line, cells_text, i_q, cols)
-        hv = None if hs is None or isinstance(hs, str) else hs * cols[i_h][2].factor
-        nv = None if ns is None or isinstance(ns, str) else ns
-        if hv is None and nv is None and not isinstance(q, str):
-            raise ParseError("a run without a mesh size", path, line, text=",".join(cells_text),
-                             hint="give its face size or cell count")
-        markers = [m for m in (hs, ns, q) if isinstance(m, str)]
-        h_primary = hv if i_h is not None else (None if nv is None else nv ** (-1 / dimensions))
-        if markers or h_primary is None:
-            failed.append(MeshRun(line, hv, nv, h_primary, None, markers[0] if markers else ""))
+    for row in table.rows:
+        nv = row.cells
+        h_primary = row.face_size if by_face else (None if nv is None else nv ** (-1 / dimensions))
+        if row.failed or h_primary is None:
+            failed.append(MeshRun(row.line, row.face_size, nv, h_primary, None, row.marker or ""))
             continue
-        factor = cols[i_q][2].factor if cols[i_q][2] is not None else 1.0
-        valid.append(MeshRun(line, hv, nv, h_primary, q * factor))
+        valid.append(MeshRun(row.line, row.face_size, nv, h_primary, row.value))
     for r in failed:
         size = f"face size {r.face_size:g} m" if r.face_size is not None else (
             f"{r.cells:g} cells" if r.cells is not None else "unknown size")
@@ -267,7 +256,7 @@ def mesh_study(path: str, *, quantity: str | None = None, face_size: str | None 
         warnings.warn(msg, FitWarning, stacklevel=2)
     if len(valid) < 3:
         raise FitError(f"{len(valid)} valid mesh(es); Richardson extrapolation needs at least "
-                       "three", path, rows[-1][0] if rows else cols[0][3],
+                       "three", path, table.rows[-1].line if table.rows else table.header_line,
                        hint=f"{len(failed)} run(s) failed; add meshes or fix the failed runs")
     valid.sort(key=lambda r: r.h)
     for a, b in zip(valid, valid[1:]):
@@ -277,23 +266,23 @@ def mesh_study(path: str, *, quantity: str | None = None, face_size: str | None 
     changes = tuple(_dev(b.value, a.value) for a, b in zip(valid, valid[1:]))
     triple = valid[:3]
     lines = tuple(r.line for r in triple)
-    measure = "face size" if i_h is not None else "cell count"
+    measure = "face size" if by_face else "cell count"
     rich = celik(tuple(r.h for r in triple), tuple(r.value for r in triple),
                  formal_order=formal_order, high_order=high_order, lines=lines,
                  measure=measure, path=path, notes=notes)
     rich_cells = None
-    if i_h is not None and i_n is not None and all(r.cells for r in triple):
+    if by_face and table.cells_column is not None and all(r.cells for r in triple):
         rich_cells = celik(tuple(r.cells ** (-1 / dimensions) for r in triple),
                            tuple(r.value for r in triple), formal_order=formal_order,
                            high_order=high_order, lines=lines, measure="cell count", path=path,
                            notes=notes)
     sel_run = None
     if selected is not None:
-        key = (lambda r: r.face_size) if i_h is not None else (lambda r: r.cells)
+        key = (lambda r: r.face_size) if by_face else (lambda r: r.cells)
         hits = [r for r in valid if key(r) is not None
                 and math.isclose(key(r), selected, rel_tol=1e-9)]
         if not hits:
-            raise FitError(f"no valid mesh of size {selected:g}", path, cols[0][3],
+            raise FitError(f"no valid mesh of size {selected:g}", path, table.header_line,
                            hint="give the face size [m] (or the cell count) of a valid run")
         sel_run = hits[0]
     ref = sel_run.value if sel_run is not None else valid[0].value
@@ -315,9 +304,9 @@ def mesh_study(path: str, *, quantity: str | None = None, face_size: str | None 
                f"mesh on; the {len(non_mono)} coarsest mesh(es) lie outside the asymptotic range")
         notes.append(msg)
         warnings.warn(msg, FitWarning, stacklevel=2)
-    qname = cols[i_q][0]
-    return MeshStudy(str(path), qname, cols[i_q][1], tuple(valid), tuple(failed), changes, rich,
-                     rich_cells, float(tolerance_percent), None if sel_run is None else sel_run.line,
+    return MeshStudy(str(path), table.quantity, table.unit, tuple(valid), tuple(failed), changes,
+                     rich, rich_cells, float(tolerance_percent),
+                     None if sel_run is None else sel_run.line,
                      tuple(r.line for r in converged), max_f, max_s, non_mono, tuple(notes))
 
 
@@ -328,112 +317,3 @@ def _turning_point(valid: list[MeshRun]) -> int | None:
         if d[k] * d[k - 1] < 0:
             return k
     return None
-
-
-_HEADER = re.compile(r"^(.*?)\s*[\(\[]\s*(.*?)\s*[\)\]]\s*$")
-
-
-def read_rows(path: str):
-    """Header columns and data rows of a CSV table, keeping 1-based file lines.
-
-    Returns ``(cols, rows)``: ``cols`` = (name, unit text, Unit or None, header line, header)
-    per column, ``rows`` = (line, cells).  Blank lines and ``#`` comments are skipped; the
-    delimiter is the first of ``,`` ``;`` tab found in the header line.
-    """
-    try:
-        with open(path, newline="", encoding="utf-8-sig") as fh:
-            text = fh.read().splitlines()
-    except OSError as exc:
-        raise ParseError(f"cannot read the table ({exc.strerror})", path) from None
-    body = [(n, t) for n, t in enumerate(text, 1) if t.strip() and not t.lstrip().startswith("#")]
-    if not body:
-        raise ParseError("empty table", path, 1, hint="write a header line and one row per mesh")
-    hline, htext = body[0]
-    delim = next((d for d in (";", "\t", ",") if d in htext), ",")
-    parsed = [(n, next(csv.reader([t], delimiter=delim))) for n, t in body]
-    cols = []
-    for raw in parsed[0][1]:
-        header = raw.strip()
-        m = _HEADER.match(header)
-        name, utext = (m.group(1).strip(), m.group(2)) if m else (header, None)
-        unit = None if utext is None else lookup(utext)
-        cols.append((name, utext, unit, hline, header))
-    if _is_number(cols[0][4]):
-        raise ParseError("the first line is a number, not a header", path, hline,
-                         hint="start the table with a header such as "
-                              "'face size (m),cells (-),drag (N)'")
-    rows = []
-    for n, cells in parsed[1:]:
-        if len(cells) > len(cols):
-            raise ParseError(f"{len(cells)} values in a table of {len(cols)} columns", path, n,
-                             text=text[n - 1], hint="quote values containing the delimiter")
-        rows.append((n, cells + [""] * (len(cols) - len(cells))))
-    return cols, rows
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text.replace(",", ""))
-    except ValueError:
-        return False
-    return True
-
-
-_THOUSANDS = re.compile(r"^[+-]?\d{1,3}(,\d{3})+(\.\d*)?$")
-
-
-def _num(path, line, cells, i, cols) -> float | str | None:
-    """A number, a failure marker (str, '' for blank) or raise ParseError."""
-    text = cells[i].strip() if i < len(cells) else ""
-    if text == "" or text.lower() in MARKERS:
-        return text
-    t = text.replace(",", "") if _THOUSANDS.match(text) else text
-    try:
-        v = float(t)
-    except ValueError:
-        raise ParseError(f"column '{cols[i][0]}': '{text}' is neither a number nor a "
-                         "failed-run marker", path, line, text=",".join(cells),
-                         hint="write the value, or leave it blank / 'failed' for a failed run"
-                         ) from None
-    if math.isnan(v):
-        return text
-    return v
-
-
-def _pick_columns(path, cols, quantity, face_size, cells):
-    """Indices of (face size, cells, quantity) columns; ``cols`` = (name, unit_text, unit, line)."""
-    def find(sel, what):
-        hits = [i for i, c in enumerate(cols) if sel in (c[0], c[4])]
-        if not hits:
-            hits = [i for i, c in enumerate(cols) if sel.lower() in c[4].lower()]
-        if len(hits) != 1:
-            raise ParseError(f"{what} '{sel}' matches {len(hits)} columns", path, cols[0][3],
-                             hint="the columns are " + ", ".join(f"'{c[0]}'" for c in cols))
-        return hits[0]
-    def is_cells(c):
-        return (c[2] is not None and c[2].dimension == "dimensionless") or (
-            c[1] is None and any(w in c[0].lower() for w in _CELL_WORDS))
-    i_h = find(face_size, "face size") if face_size else next(
-        (i for i, c in enumerate(cols) if c[2] is not None and c[2].dimension == "length"), None)
-    i_n = find(cells, "cell count") if cells else next(
-        (i for i, c in enumerate(cols) if i != i_h and is_cells(c)), None)
-    if i_h is None and i_n is None:
-        raise UnitError("no mesh-size column: expected a face size with a length unit or a "
-                        "cell count", path, cols[0][3],
-                        hint="write the header as 'face size (m)' or 'cells (-)'")
-    if i_h is not None and (cols[i_h][2] is None or cols[i_h][2].dimension != "length"):
-        raise UnitError(f"column '{cols[i_h][0]}' is not a length", path, cols[i_h][3],
-                        hint="write the unit in the header, e.g. 'face size (m)'")
-    if quantity:
-        i_q = find(quantity, "quantity")
-    else:
-        rest = [i for i in range(len(cols)) if i not in (i_h, i_n)]
-        if len(rest) != 1:
-            raise ParseError(f"{len(rest)} candidate quantity columns", path, cols[0][3],
-                             hint="choose one with the quantity option; the columns are "
-                                  + ", ".join(f"'{cols[i][0]}'" for i in rest))
-        i_q = rest[0]
-    if cols[i_q][1] is not None and cols[i_q][2] is None:
-        raise UnitError(f"column '{cols[i_q][0]}': unknown unit '{cols[i_q][1]}'", path,
-                        cols[i_q][3], hint="use e.g. N, kN, N.m")
-    return i_h, i_n, i_q

@@ -45,14 +45,15 @@ from pathlib import Path
 
 import numpy as np
 
-from auvmodel.parsers.errors import AuvModelError
+from auvmodel.parsers import registry
+from auvmodel.parsers.errors import AuvModelError, ParseError
+from auvmodel.parsers.waypoints import Waypoints
 
 from auvmodel.pipeline.vehicle.plant import Vehicle
 from auvmodel.pipeline.vehicle.rigid_body import added_coriolis, coriolis
 from auvmodel.pipeline.simulation.simulate import steady_speed
 
 PLANAR = (0, 1, 5)                      # u, v, r in the 6-DOF ordering
-HEADER = ("x (m)", "y (m)")
 CSV_COLUMNS = ("vehicle", "t (s)", "x (m)", "y (m)", "psi (rad)", "u_r (m/s)", "v_r (m/s)",
                "r (rad/s)", "X (N)", "N (N m)", "leg", "e (m)")
 
@@ -88,57 +89,14 @@ class MissionOptions:
                 raise MissionError(f"mission option {name} must be finite")
 
 
-@dataclass(frozen=True)
-class Waypoints:
-    points: tuple[tuple[float, float], ...]
-    lines: tuple[int, ...]              # 1-based file line of each point
-    path: str
-
-    @property
-    def array(self) -> np.ndarray:
-        return np.array(self.points, float)
-
-
 def read_waypoints(path: str | Path) -> Waypoints:
-    """Waypoints from a CSV with header ``x (m),y (m)`` (NED, metres), one per row.
-
-    Blank lines and lines starting with ``#`` are skipped; errors name ``path:line``."""
-    path = Path(path)
+    """Waypoints from a CSV with header ``x (m),y (m)`` (NED, metres), one per row
+    (:mod:`auvmodel.parsers.waypoints`); a file that cannot be used is a MissionError
+    naming ``path:line``."""
     try:
-        text = path.read_text(encoding="utf-8-sig")
-    except OSError as exc:
-        raise MissionError(f"cannot read the waypoint file: {exc.strerror}", path) from None
-    lines = text.splitlines()
-    rows = [(n, t) for n, t in enumerate(lines, 1) if t.strip() and not t.lstrip().startswith("#")]
-    if not rows:
-        raise MissionError("no header and no waypoints", path, max(len(lines), 1),
-                           hint="write a header 'x (m),y (m)' and one waypoint per row")
-    n0, head = rows[0]
-    cells = tuple(c.strip() for c in next(csv.reader([head])))
-    if cells != HEADER:
-        raise MissionError(f"header must be 'x (m),y (m)', found {head.strip()!r}", path, n0,
-                           text=head, hint="waypoints are NED north, east in metres")
-    points, where = [], []
-    for n, t in rows[1:]:
-        cells = [c.strip() for c in next(csv.reader([t]))]
-        if len(cells) != 2:
-            raise MissionError(f"expected 2 values (x, y), found {len(cells)}", path, n, text=t)
-        try:
-            x, y = float(cells[0]), float(cells[1])
-        except ValueError:
-            raise MissionError("waypoint is not a pair of numbers", path, n, text=t) from None
-        if not (math.isfinite(x) and math.isfinite(y)):
-            raise MissionError("waypoint is not finite", path, n, text=t)
-        if points and (x, y) == points[-1]:
-            raise MissionError(f"waypoint repeats the previous one (line {where[-1]})", path, n,
-                               text=t, hint="delete the repeated row: a leg needs a length")
-        points.append((x, y))
-        where.append(n)
-    if len(points) < 2:
-        last = rows[-1][0] if len(rows) > 1 else max(len(lines), n0)
-        raise MissionError(f"a mission needs at least two waypoints, found {len(points)}",
-                           path, last, hint="add waypoints, one 'x,y' per row")
-    return Waypoints(tuple(points), tuple(where), str(path))
+        return registry.read(path, format="waypoints")
+    except ParseError as exc:
+        raise MissionError(exc.message, exc.path, exc.line, exc.text, exc.hint) from None
 
 
 def _wrap(a: float) -> float:

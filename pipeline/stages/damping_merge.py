@@ -57,3 +57,15 @@ def remerge(spec: dict, dof: str, weights: dict[str, float] | None = None) -> Me
     margin["n_sources"] = len(sources)
     entry["margin"] = margin
     return merged
+
+
+def put_override(spec: dict, dof: str, linear: float, quadratic: float, reason: str,
+                 at: str) -> Merged:
+    """A DOF's explicit nominal (a manifest's ``overrides``), kept through every re-merge
+    and recorded in provenance; the sources and their margins stay as they are."""
+    if dof not in spec.get("damping", {}):
+        raise SpecError(f"override for {dof}, which has no damping source",
+                        hint="add a damping source for it or drop the override")
+    spec["damping"][dof]["override"] = {"linear": float(linear), "quadratic": float(quadratic),
+                                        "reason": reason, "at": at}
+    return remerge(spec, dof)

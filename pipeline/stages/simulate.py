@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from auvmodel.parsers import registry
 from auvmodel.parsers.errors import AuvModelError
 from auvmodel.parsers.records import DOFS
 
@@ -21,27 +22,9 @@ def thrust_vector(thrust: dict[str, float]) -> np.ndarray:
 
 
 def read_schedule(path: str):
-    from auvmodel.parsers.table import parse_number
-    from auvmodel.parsers.textfile import numbered_lines, read_text
-    from auvmodel.parsers.errors import ParseError
-    rows = []
-    for lineno, line in numbered_lines(read_text(path)):
-        if not line.strip() or line.lstrip().startswith("#") or line[:1].isalpha():
-            continue
-        fields = line.split(",")
-        if len(fields) != 7:
-            raise ParseError(f"{len(fields)} fields, expected t, X, Y, Z, K, M, N", path, lineno)
-        try:
-            rows.append([parse_number(f) for f in fields])
-        except ValueError:
-            raise ParseError("not a number", path, lineno, text=line) from None
-    if not rows:
-        raise ParseError("the schedule has no rows", path, 1)
-    a = np.array(rows)
-    try:
-        return thrust_schedule(a[:, 0], a[:, 1:])
-    except ValueError as exc:
-        raise ParseError(str(exc), path) from None
+    """τ(t) of a thrust-schedule file (:mod:`auvmodel.parsers.thrust_schedule`)."""
+    schedule = registry.read(path, format="thrust-schedule")
+    return thrust_schedule(schedule.times, schedule.thrust)
 
 
 def run_simulation(v: Vehicle, thrust, schedule, duration, dt, compare, plot) -> str:

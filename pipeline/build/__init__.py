@@ -1,0 +1,1 @@
+"""The vehicle manifest, gates, the build of a whole vehicle and batches of builds."""
