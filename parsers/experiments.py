@@ -14,10 +14,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Iterable, Iterator
 
-import numpy as np
-
 from .errors import ParseError, UnitError
-from .records import DOFS, ROTATIONAL, frozen_array
+from .records import DOFS, ROTATIONAL
 from .table import parse_number, split_unit
 from .textfile import first_content, read_text, sniff_sep
 from .units import Dimension, lookup

@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Mapping
 
 from . import schema
-from .errors import ParseError, UnitError
+from .errors import UnitError
 from .records import CfdConventions, SweepFile, SweepRun
 from .registry import register_format
 from .units import lookup
@@ -176,4 +176,4 @@ register_format("sweep-file", (".yaml", ".yml"), read_sweep_file, _sniff,
                 description="auvmodel sweep file (YAML list of run files and speeds)",
                 family="sweep-file")
 
-__all__ = ["read_sweep_file", "parse_conventions", "axes_matrix", "ParseError"]
+__all__ = ["read_sweep_file", "parse_conventions", "axes_matrix"]

@@ -33,7 +33,7 @@ import numpy as np
 
 from . import experiments as ex
 from .errors import ParseError
-from .records import DOFS
+from .records import DOFS, frozen_array
 from .registry import register_format
 
 _COLUMN = re.compile(r"(?i)^(surge|sway|heave|roll|pitch|yaw)[\s_]*"
@@ -58,7 +58,7 @@ class ThrustCurve:
 
     def __post_init__(self):
         for name, dtype in (("commands", float), ("thrust", float), ("lines", np.int64)):
-            object.__setattr__(self, name, ex.frozen_array(getattr(self, name), dtype))
+            object.__setattr__(self, name, frozen_array(getattr(self, name), dtype))
 
     @property
     def command_range(self) -> tuple[float, float]:

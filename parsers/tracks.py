@@ -24,6 +24,7 @@ import numpy as np
 
 from . import experiments as ex
 from .errors import ParseError, UnitError
+from .records import frozen_array
 from .registry import register_format
 from .units import lookup
 
@@ -60,9 +61,9 @@ class Track:
             values = np.array(getattr(self, name), dtype=dtype)
             if name in ("x", "y"):
                 values[~np.isfinite(values)] = np.nan       # Infinity too is a gap
-            object.__setattr__(self, name, ex.frozen_array(values, dtype))
+            object.__setattr__(self, name, frozen_array(values, dtype))
         if self.t is not None:
-            object.__setattr__(self, "t", ex.frozen_array(self.t))
+            object.__setattr__(self, "t", frozen_array(self.t))
 
     @property
     def finite(self) -> np.ndarray:

@@ -27,8 +27,7 @@ from .wamit_records import Block, HydroCoefficients
 
 Column1 = Literal["period", "frequency"]
 Limit = Literal["zero", "infinite"]
-from .wamit_common import (NUM, _index, _number, _rows_after_header,  # noqa: F401
-                           unit_of_gravity)
+from .wamit_common import NUM, _index, _number, _rows_after_header
 
 
 def _omega(x: float, column1: Column1) -> float:

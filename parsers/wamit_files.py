@@ -17,8 +17,8 @@ from .registry import register_format
 from .table import parse_number
 from .textfile import numbered_lines, read_text
 from .wamit_records import PanelMesh, WamitRun
-from .wamit_common import (_INT, _NUMS, NUM, _index, _number,  # noqa: F401
-                           _rows_after_header, unit_of_gravity)
+from .wamit_common import (_INT, _NUMS, NUM, _index, _number, _rows_after_header,
+                           unit_of_gravity)
 
 _ROW3 = re.compile(rf"^\s*\d+\s+\d+\s+{NUM}\s*$")
 
@@ -30,7 +30,7 @@ def read_wamit_hst(path: str | Path, *, rho: float | None = None, gravity: float
     """Read a ``.hst`` file (rows ``I J Cbar``, wamit.md §2.3): C = rho g L^k Cbar [N/m, N,
     N.m], k = 2/3/4.  Not symmetrised (C46 != C64 is real).  ``gravity`` [m/s^2], rho and
     ULEN come from the user or ``out``; none is defaulted."""
-    from .wamit import _omega, _physical, assemble   # wamit.py uses these readers too
+    from .wamit import _physical   # wamit.py uses these readers too
     path = str(path)
     values, lines = {}, {}
     header = None
@@ -108,7 +108,7 @@ def read_wamit_out(path: str | Path) -> WamitRun:
     """Read a WAMIT ``.out`` summary: version, method, bodies, g, ULEN, depth, rho when
     printed, symmetry planes, XBODY, volumes, centres of buoyancy and gravity, restoring
     coefficients and the added-mass / damping tables (wamit.md §2.4)."""
-    from .wamit import _omega, _physical, assemble   # wamit.py uses these readers too
+    from .wamit import _omega, assemble   # wamit.py uses these readers too
     path = str(path)
     got: dict[str, object] = {}
     lines: dict[str, int] = {}

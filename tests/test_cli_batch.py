@@ -4,6 +4,7 @@ from __future__ import annotations
 import json
 import xml.etree.ElementTree as ET
 
+import pytest
 import yaml
 from click.testing import CliRunner
 
@@ -25,6 +26,7 @@ def variants(folder, n=50, broken=17):
     return folder
 
 
+@pytest.mark.slow
 def test_batch_of_50_with_one_broken(tmp_path):
     folder = variants(tmp_path / "manifests")
     js, junit = tmp_path / "b.json", tmp_path / "b.xml"

@@ -16,13 +16,13 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from numpy.testing import assert_allclose, assert_array_equal
 
-from auvmodel.parsers import decay_setup, registry, thrust, timing, timing_events, tracks
+from auvmodel.parsers import decay_setup, registry, thrust, timing, timing_events
 from auvmodel.parsers.errors import AuvModelError, ParseError, UnitError
 from auvmodel.parsers.thrust import ThrustTable
 from auvmodel.parsers.timing import TimingLog
 from auvmodel.parsers.tracks import MIN_TRACK_POINTS, TrackSet
 
-from conftest import BAD, CORPUS, FIXTURES
+from conftest import BAD, FIXTURES
 from format_samples import RECORD, SAMPLES as ALL_SAMPLES
 
 POOL, DECAY = FIXTURES / "pool", FIXTURES / "decay"

@@ -22,7 +22,7 @@ from auvmodel.parsers.matrix import (
 from auvmodel.parsers.wamit_records import HydroCoefficients
 from auvmodel.parsers.textfile import head_lines
 
-from conftest import BAD, CORPUS, FIXTURES
+from conftest import BAD, FIXTURES
 
 
 

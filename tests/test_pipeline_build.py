@@ -68,6 +68,7 @@ def test_report_and_plot(built):
     assert (out / "CISCREA_damping.png").read_bytes()[:4] == b"\x89PNG"
 
 
+@pytest.mark.slow
 def test_gate_failure_exits_3_and_manifest_errors_name_the_line(tmp_path):
     text = MANIFEST.read_text().replace("max_margin_percent: 200", "max_margin_percent: 10")
     text += "plots: false\n"                            # the gate is all this build checks

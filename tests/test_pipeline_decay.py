@@ -112,6 +112,7 @@ def test_pixel_rounding_alone_recovered():
     assert run.rms == pytest.approx(1 / math.sqrt(12) / 1000 * math.sqrt(1.0), rel=0.25)
 
 
+@pytest.mark.slow
 def test_interval_shrinks_with_more_frames():
     setup = pendulum_setup()
     short = fit(setup, synthetic_track(setup, 20.0))
@@ -258,6 +259,7 @@ def test_seed002_table8_selection_rule(dof, selected, all_mean):
                                                                                   abs=0.1)
 
 
+@pytest.mark.slow
 def test_several_runs_groups_trend_and_scale_up():
     setup = pendulum_setup()
     runs = [fit(setup, synthetic_track(setup, 12.0, theta0=a, seed=s))
@@ -281,6 +283,7 @@ def test_several_runs_groups_trend_and_scale_up():
     assert len(block["runs"]) == 6 and len(block["inputs"]) == 12
 
 
+@pytest.mark.slow
 def test_coupling_subtracted_and_tank_warning():
     setup = pendulum_setup(tank=Tank(0.3, 0.2, 0.3, {"wall": 0.05, "surface": 0.08}))
     track = synthetic_track(setup, 12.0)

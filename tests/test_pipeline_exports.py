@@ -145,7 +145,6 @@ def test_gz_legacy_added_mass(tmp_path):
     root = ET.parse(p).getroot()
     assert root.find("model/link/inertial/fluid_added_mass") is None
     _, v = _plugin_values(root)
-    ma = np.array(MA_PD)
     assert float(v["xDotU"]) == pytest.approx(-11.9616)
     assert float(v["zDotW"]) == pytest.approx(-67.01)
     assert float(v["zDotQ"]) == pytest.approx(-(2.5251 + 2.5380) / 2)  # both flip: kept

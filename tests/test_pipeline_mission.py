@@ -41,6 +41,7 @@ def straight(models):
     return run_mission(models, MISSIONS / "straight_leg.csv", current=(0.0, 0.1))
 
 
+@pytest.mark.slow
 def test_steady_offset_matches_the_los_formula(models, straight):
     opts = MissionOptions()
     offsets = {}
@@ -73,6 +74,7 @@ def test_no_current_no_offset(models):
     assert r.runs["original"].max_cross_track < 1e-9
 
 
+@pytest.mark.slow
 def test_runs_are_bit_reproducible(models, straight):
     again = run_mission(models, MISSIONS / "straight_leg.csv", current=(0.0, 0.1))
     for name in models:
@@ -83,6 +85,7 @@ def test_runs_are_bit_reproducible(models, straight):
     assert yaml.safe_dump(again.as_block()) == yaml.safe_dump(straight.as_block())
 
 
+@pytest.mark.slow
 def test_five_waypoint_mission_completes(models, tmp_path):
     r = run_mission(models, MISSIONS / "five_waypoints.csv", current=(0.0, 0.05))
     assert len(r.waypoints.points) == 5
@@ -115,6 +118,7 @@ def test_five_waypoint_mission_completes(models, tmp_path):
     assert (tmp_path / "mission.png").stat().st_size > 1000
 
 
+@pytest.mark.slow
 def test_saturated_yaw_moment_still_turns(models):
     opts = MissionOptions(yaw_limit=0.2)
     r = run_mission({"original": models["original"]}, MISSIONS / "five_waypoints.csv",
@@ -167,6 +171,7 @@ def test_bad_options_and_no_vehicle(models):
         run_mission({}, MISSIONS / "straight_leg.csv")
 
 
+@pytest.mark.slow
 def test_simulate_mission_command(tmp_path):
     import yaml
     from click.testing import CliRunner

@@ -15,7 +15,7 @@ from auvmodel.parsers import registry
 from auvmodel.parsers.errors import FitError
 from auvmodel.pipeline.damping.fit import fit_direction
 from auvmodel.pipeline.experiments.pool import fit_runs, pool_runs
-from auvmodel.pipeline.experiments.pool_transient import correct, speed_from_rest
+from auvmodel.pipeline.experiments.pool_transient import correct
 
 from conftest import FIXTURES
 
@@ -106,6 +106,7 @@ def test_transient_correction_needs_the_start(tmp_path):
     assert err.value.line == 2
 
 
+@pytest.mark.slow
 def test_experiment_pool_command(tmp_path):
     log = write_log(tmp_path, both=True, runup=0.5, transient=True, fps=100)
     out = tmp_path / "spec.yaml"

@@ -8,7 +8,6 @@ convention; the default), ``x-aft`` (z up), or ``fossen`` (z down).
 """
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import numpy as np

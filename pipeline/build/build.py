@@ -6,7 +6,6 @@ import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
 
 from auvmodel.parsers.errors import AuvModelError
 
@@ -264,7 +263,7 @@ def markdown_report(spec: dict, gates, plots, notes, m: Manifest) -> str:
     return "\n".join(lines) + "\n"
 
 
-__all__ = ["build", "BuildResult", "evaluate_gates", "np"]
+__all__ = ["build", "BuildResult", "evaluate_gates"]
 
 
 def build_job(manifest: str, outdir: str) -> dict:

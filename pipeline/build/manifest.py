@@ -33,7 +33,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from auvmodel.parsers.errors import AuvModelError, ParseError
+from auvmodel.parsers.errors import AuvModelError
 from auvmodel.parsers.yamlfile import Located, load
 
 from auvmodel.pipeline.build.manifest_schema import EXPORTS, ROOT, section_at, validate
@@ -113,4 +113,4 @@ def reword(text: str | None, section: Section) -> str | None:
     return re.sub(r"(`[^`]+`)(?: or \1)+", r"\1", text)
 
 
-__all__ = ["Manifest", "read_manifest", "reword", "EXPORTS", "TOP", "ParseError"]
+__all__ = ["Manifest", "read_manifest", "reword", "EXPORTS", "TOP"]

@@ -22,8 +22,8 @@ from auvmodel.parsers.errors import ParseError, SpecError
 from auvmodel.parsers.records import DOFS
 from auvmodel.parsers.yamlfile import Located, load as load_located
 
-from auvmodel.pipeline.core.blocks import (UNITS, AddedMassBlock, CompensatorBlock,  # noqa: F401
-                                           DampingEntry, RigidBodyBlock, Where)
+from auvmodel.pipeline.core.blocks import (AddedMassBlock, CompensatorBlock, DampingEntry,
+                                           RigidBodyBlock, Where)
 from auvmodel.pipeline.core.ownership import put_block
 
 

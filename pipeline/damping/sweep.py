@@ -21,7 +21,7 @@ from auvmodel.parsers.records import (DOFS, ROTATIONAL, CfdConventions, ReportTa
                                       Table)
 from auvmodel.parsers.sweepfile import axes_matrix
 
-from auvmodel.pipeline.core.provenance import InputFile, file_sha256
+from auvmodel.pipeline.core.provenance import InputFile
 from auvmodel.pipeline.damping.convergence import (Criteria, ConvergedValue, periodic_value, residuals_status,
                           steady_value, window_value)
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -144,4 +144,4 @@ def dofs_of(runs: list[PoolRun]) -> list[str]:
 
 
 __all__ = ["PoolRun", "pool_runs", "runs_sweep", "fit_runs", "monte_carlo", "widen",
-           "dofs_of", "replace"]
+           "dofs_of"]

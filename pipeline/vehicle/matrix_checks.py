@@ -50,9 +50,10 @@ def symmetry(m, threshold: float = 0.01) -> SymmetryCheck:
 
 
 def definiteness(m) -> DefinitenessCheck:
-    m = np.asarray(m, float)
-    eig = np.linalg.eigvalsh(0.5 * (m + m.T))
-    return DefinitenessCheck(eig, bool(eig[0] > 0))
+    """Eigenvalues of the symmetric part and strict definiteness with the tolerance of
+    :func:`classify` (a rounding-level negative eigenvalue is semi-definite, not indefinite)."""
+    verdict, eig = classify(m)
+    return DefinitenessCheck(eig, verdict == "positive definite")
 
 
 def symmetrize(m) -> tuple[np.ndarray, float]:
@@ -123,3 +124,92 @@ def scale(m, ratio: float, rho_from: float | None = None, rho_to: float | None =
         raise ValueError("the length ratio must be positive")
     density = 1.0 if rho_from is None or rho_to is None else rho_to / rho_from
     return density * np.asarray(m, float) * ratio ** similitude_exponents()
+
+
+# --- positive definiteness that means something -------------------------------------------
+#
+# One rule for the gate, the spec's checks and every exporter, so they cannot disagree.  A
+# simulator needs the *spatial inertia* M_RB + M_A positive definite about the link origin
+# (DART: gz-physics dartsim/src/AddedMassFeatures.cc welds M_A to the link; gz-sim PR #3247);
+# M_A alone may be only semi-definite: a body of revolution has zero roll added mass, which a
+# panel code returns as ±1e-15 (and the Lamb spheroid as exactly 0).  Eigenvalues are
+# compared with a tolerance relative to the matrix's scale (its largest |eigenvalue|), so the
+# verdict no longer flips with rounding.
+
+PD_RTOL = 1e-9          # far above rounding (~1e-15), far below any physical added mass
+
+Verdict = str           # "positive definite" | "positive semi-definite" | "indefinite"
+
+
+@dataclass(frozen=True)
+class MassCheck:
+    """The verdict on M_A and (when M_RB is known) on M_RB + sym(M_A).
+
+    ``refused`` is what an exporter refuses and the gate fails on; ``semi_definite`` is what
+    they warn about.  ``message`` says which matrix decided and its smallest eigenvalue.
+    """
+    added: Verdict
+    added_eigenvalues: np.ndarray
+    total: Verdict | None
+    total_eigenvalues: np.ndarray | None
+    rtol: float
+
+    @property
+    def refused(self) -> bool:
+        return (self.total != "positive definite") if self.total is not None else (
+            self.added == "indefinite")
+
+    @property
+    def semi_definite(self) -> bool:
+        return self.added == "positive semi-definite"
+
+    @property
+    def message(self) -> str:
+        a = (f"M_A (symmetric part) is {self.added}, smallest eigenvalue "
+             f"{self.added_eigenvalues[0]:.4g}")
+        if self.total is None:
+            return a + " (no rigid body: M_RB + M_A not checked)"
+        return (f"M_RB + M_A is {self.total}, smallest eigenvalue "
+                f"{self.total_eigenvalues[0]:.4g}; " + a)
+
+    def as_block(self) -> dict:
+        return {"rule": "M_RB + sym(M_A) must be positive definite; M_A alone may be "
+                        "semi-definite (warned); eigenvalues below rtol * max|eigenvalue| "
+                        "count as zero",
+                "rtol": self.rtol, "added": self.added,
+                "added_smallest_eigenvalue": float(self.added_eigenvalues[0]),
+                "total": self.total,
+                "total_smallest_eigenvalue": None if self.total_eigenvalues is None
+                else float(self.total_eigenvalues[0]),
+                "refused": self.refused}
+
+
+def classify(m, rtol: float = PD_RTOL) -> tuple[Verdict, np.ndarray]:
+    """Definiteness of the symmetric part of ``m`` with a tolerance relative to its scale."""
+    m = np.asarray(m, float)
+    eig = np.linalg.eigvalsh(0.5 * (m + m.T))
+    tol = rtol * max(float(np.max(np.abs(eig))), np.finfo(float).tiny)
+    if eig[0] > tol:
+        return "positive definite", eig
+    if eig[0] >= -tol:
+        return "positive semi-definite", eig
+    return "indefinite", eig
+
+
+def mass_check(m_a, m_rb=None, rtol: float = PD_RTOL) -> MassCheck:
+    """The one positive-definiteness rule (see the comment above :data:`PD_RTOL`).
+
+    Parameters
+    ----------
+    m_a : array_like, 6×6
+        Added mass [kg, kg m, kg m²], positive form; only its symmetric part counts.
+    m_rb : array_like, 6×6, optional
+        Rigid-body mass matrix about the same point; when given it decides.
+    rtol : float
+        Eigenvalues within ``rtol`` times the largest |eigenvalue| count as zero.
+    """
+    added, eig_a = classify(m_a, rtol)
+    if m_rb is None:
+        return MassCheck(added, eig_a, None, None, rtol)
+    total, eig_t = classify(np.asarray(m_rb, float) + np.asarray(m_a, float), rtol)
+    return MassCheck(added, eig_a, total, eig_t, rtol)
