@@ -1,6 +1,7 @@
 # auvmodel — set-up, demo, tests and benchmarks.  Every target creates the virtual
 # environment it needs (.venv) and installs the project with all its extras (test, plot,
-# control, dist; bem in .venv-bem).
+# control, dist; bem in .venv-bem).  `make test` runs the whole suite in both environments;
+# `make quick` runs it in .venv without the tests marked slow, for development.
 PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
@@ -14,7 +15,7 @@ export CAPYTAINE_CACHE_DIR ?= $(CURDIR)/.cache/capytaine
 OUT    ?= demo-out
 CIS    := fixtures/ciscrea
 
-.PHONY: demo test bench fixtures goldens clean
+.PHONY: demo test quick bench bench-uncertainty fixtures goldens clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -38,12 +39,21 @@ test: $(STAMP) $(BEMSTAMP)
 	$(PY) -m pytest
 	$(BEMPY) -m pytest
 
+# Everything but the tests marked slow (simulations, Monte Carlo, builds, wheels, BEM solves).
+quick: $(STAMP)
+	$(PY) -m pytest -m "not slow"
+
 bench: $(STAMP) $(BEMSTAMP)
 	$(PY) benchmarks/bench_parse.py
 	$(PY) benchmarks/bench_help.py
 	$(PY) benchmarks/bench_wamit.py
 	$(PY) benchmarks/bench_batch.py
+	$(PY) benchmarks/bench_uncertainty.py
 	OMP_NUM_THREADS=1 $(BEMPY) benchmarks/bench_bem.py
+
+# 10,000 sampled 6-DOF step responses, vectorised RK4 against a loop of solve_ivp (>= 20x).
+bench-uncertainty: $(STAMP)
+	$(PY) benchmarks/bench_uncertainty.py
 
 # Regenerate the CISCREA and bad-input fixtures (deterministic) and the exact-text goldens.
 fixtures: $(STAMP)
@@ -52,6 +62,7 @@ fixtures: $(STAMP)
 	$(PY) tools/make_experiment_fixtures.py
 	$(PY) tools/make_mesh_fixtures.py
 	$(PY) tools/make_ciscrea_pool.py
+	$(PY) tools/make_ciscrea_thrusters.py
 
 goldens: $(STAMP)
 	$(PY) tools/make_goldens.py

@@ -147,12 +147,25 @@ def pmm(histories, motion, amplitude, frequency, frequency_unit, trim, body_mass
 @click.option("--rho", type=float, help="Fluid density [kg/m^3] for prime coefficients.")
 @click.option("--length", type=float, help="Reference length L [m].")
 @click.option("--speed", type=float, help="Reference speed U [m/s].")
+@click.option("--into", "into", type=click.Path(dir_okay=False),
+              help="Also write the coupling terms (a velocity of another DOF, or its x|x| "
+                   "form) into this spec's damping_matrix (owner `cfd steady`).")
+@click.option("--source", default="cfd-steady", show_default=True,
+              help="Name of the coupling source written with --into.")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False), help="YAML output.")
-def steady(table, force, terms, rho, length, speed, out):
+def steady(table, force, terms, rho, length, speed, into, source, out):
     """Hydrodynamic derivatives from steady straight-line and drift runs (least squares)."""
     from auvmodel.pipeline.cfd.steady import steady_coefficients
-    _emit(steady_coefficients(table, force=force, terms=list(terms), rho=rho, length=length,
-                              speed=speed).as_block(), out)
+    block = steady_coefficients(table, force=force, terms=list(terms), rho=rho, length=length,
+                                speed=speed).as_block()
+    if into:
+        from auvmodel.pipeline.core import spec as specs
+        from auvmodel.pipeline.stages.damping_matrix import put_steady_coupling
+        from .common import command_line
+        spec = put_steady_coupling(specs.read_spec_for_update(into), block, source,
+                                   command_line())
+        write_output(specs.dump(spec), into)
+    _emit(block, out)
 
 
 @cfd.command("setup")

@@ -24,6 +24,8 @@ COMMANDS = {
                    "Rigid-body mass, inertia and buoyancy into the spec (M_RB, W, B)."),
     "linearize": ("auvmodel.cli.linearize", "linearize",
                   "Linear 6-DOF state space with its uncertainty box; YAML/JSON and MATLAB."),
+    "uncertainty": ("auvmodel.cli.uncertainty", "uncertainty",
+                    "Sample a spec's intervals: envelopes, Bode bands, margins, sensitivity."),
     "simulate": ("auvmodel.cli.simulate", "simulate",
                  "Simulate the nonlinear 6-DOF model (and its linear and compensated forms)."),
     "experiment": ("auvmodel.cli.experiment", "experiment",
@@ -38,9 +40,13 @@ COMMANDS = {
              "Compare two specs number by number (exit 4 on drift)."),
     "export": ("auvmodel.cli.export", "export",
                "Export a spec for gz-sim, UUV Simulator, MSS (MAT) or as JSON."),
+    "import": ("auvmodel.cli.import_model", "import_model",
+               "Import a gz-sim, UUV Simulator, MSS or auvmodel model file into a spec."),
     "history": ("auvmodel.cli.history", "history",
                 "Converged value of one run's monitor history."),
     "formats": ("auvmodel.cli.formats", "formats", "List the input formats auvmodel reads."),
+    "thrusters": ("auvmodel.cli.thrusters", "thrusters",
+                  "Thrusters: configuration matrix, attainable wrench, speed envelope."),
 }
 
 

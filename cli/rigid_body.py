@@ -23,12 +23,23 @@ from .common import command_line, write_output
               help="Point the inertia is given about (moved with the parallel-axis rule).")
 @click.option("--volume", type=float, help="Displaced volume [m^3].")
 @click.option("--cb", nargs=3, type=float, metavar="X Y Z", help="Centre of buoyancy [m].")
+@click.option("--dimensions", nargs=3, type=float, metavar="L W H",
+              help="Overall length, width, height [m] (UUV Simulator's <box>).")
+@click.option("--mass-tolerance", type=float, metavar="PCT",
+              help="Uncertainty of the mass, ± percent (default exact).")
+@click.option("--inertia-tolerance", type=float, metavar="PCT",
+              help="Uncertainty of each principal moment about the CG, ± percent.")
+@click.option("--cg-tolerance", nargs=3, type=float, metavar="DX DY DZ",
+              help="Uncertainty of the CG, ± [m] per axis.")
+@click.option("--cb-tolerance", nargs=3, type=float, metavar="DX DY DZ",
+              help="Uncertainty of the CB, ± [m] per axis.")
 @click.option("--rho", type=float, help="Fluid density [kg/m^3] (sets the spec's fluid).")
 @click.option("--g", "gravity", type=float, help="Gravity [m/s^2] (sets the spec's fluid).")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
               help="Create or update this spec (its rigid-body block only).")
-def rigid_body(spec_path, mass, cg, inertia, products, products_sign, about, volume, cb, rho,
-               gravity, out):
+def rigid_body(spec_path, mass, cg, inertia, products, products_sign, about, volume, cb,
+               dimensions, mass_tolerance, inertia_tolerance, cg_tolerance, cb_tolerance,
+               rho, gravity, out):
     """Write the spec's rigid-body block: M_RB about the reference point, W and B."""
     from auvmodel.pipeline.core import spec as specs
     from auvmodel.pipeline.stages.rigid_body import put_rigid_body
@@ -37,5 +48,9 @@ def rigid_body(spec_path, mass, cg, inertia, products, products_sign, about, vol
         specs.read_spec_for_update(out) if out else None)
     spec = put_rigid_body(spec, command_line(), rho=rho, g=gravity, mass=mass, r_g=cg,
                           moments=inertia, products=products, products_sign=products_sign,
-                          about=about, volume=volume, r_b=cb)
+                          about=about, volume=volume, r_b=cb,
+                          dimensions=dimensions or None,
+                          tolerances={"mass_percent": mass_tolerance,
+                                      "inertia_percent": inertia_tolerance,
+                                      "cg": cg_tolerance or None, "cb": cb_tolerance or None})
     write_output(specs.dump(spec), out)

@@ -26,8 +26,12 @@ from .common import DOFS, parse_added_mass, parse_pairs, write_output
               help="Constant surge thrust of the mission [N].")
 @click.option("--lookahead", type=float, default=2.0, show_default=True,
               help="LOS lookahead distance [m].")
-@click.option("--yaw-limit", type=float, default=1.0, show_default=True,
-              help="Yaw moment saturation [N m].")
+@click.option("--yaw-limit", type=float,
+              help="Yaw moment saturation [N m] (default: the attainable yaw torque of the "
+                   "spec's thrusters, else 1).")
+@click.option("--ideal-thrusters", is_flag=True,
+              help="Apply tau directly even when the spec has thrusters (no allocation, "
+                   "saturation or lag).")
 @click.option("--added-mass", multiple=True, metavar="DOF=VALUE",
               help="Diagonal added mass when the spec has none.")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False), help="CSV output.")
@@ -35,23 +39,33 @@ from .common import DOFS, parse_added_mass, parse_pairs, write_output
               help="With --mission: the metrics as YAML (else on stderr).")
 @click.option("--plot", type=click.Path(dir_okay=False), help="PNG of the responses or paths.")
 def simulate(spec_paths, thrust, schedule, duration, dt, compare, mission, current,
-             surge_thrust, lookahead, yaw_limit, added_mass, out, report, plot):
+             surge_thrust, lookahead, yaw_limit, ideal_thrusters, added_mass, out, report,
+             plot):
     """Integrate the nonlinear model: step responses from rest, or a waypoint mission.
 
     Without --mission: one SPEC under constant (--thrust) or scheduled thrust.  With
     --mission: every SPEC through the same waypoints; cross-track error, time, energy.
+    A spec with thrusters (actuators block) gets tau through its thrusters: allocation,
+    saturation, lags.
     """
     from auvmodel.pipeline.core import spec as specs
     from auvmodel.pipeline.vehicle.plant import vehicle_from_spec
+    from auvmodel.pipeline.stages.thrusters import actuator_chain, yaw_limit_default
 
     extra = parse_added_mass(added_mass)
     if mission:
         from auvmodel.pipeline.simulation.mission import MissionOptions, plot_mission, run_mission
-        vehicles = {p: vehicle_from_spec(specs.load(p), extra) for p in spec_paths}
+        loaded = {p: specs.load(p) for p in spec_paths}
+        vehicles = {p: vehicle_from_spec(s, extra) for p, s in loaded.items()}
+        chains = {} if ideal_thrusters else {p: actuator_chain(s) for p, s in loaded.items()}
+        first = next(iter(loaded.values())) if not ideal_thrusters else None
         result = run_mission(vehicles, mission, current=tuple(current),
                              options=MissionOptions(lookahead=lookahead,
                                                     surge_thrust=surge_thrust,
-                                                    yaw_limit=yaw_limit, dt=dt))
+                                                    yaw_limit=yaw_limit_default(first,
+                                                                                yaw_limit),
+                                                    dt=dt),
+                             actuators={p: c for p, c in chains.items() if c is not None})
         if plot:
             plot_mission(result, plot)
         write_output(result.csv_text(), out)
@@ -66,6 +80,8 @@ def simulate(spec_paths, thrust, schedule, duration, dt, compare, mission, curre
     if duration is None:
         raise click.UsageError("--duration is required without --mission")
     from auvmodel.pipeline.stages.simulate import run_simulation
-    v = vehicle_from_spec(specs.load(spec_paths[0]), extra)
+    spec = specs.load(spec_paths[0])
+    v = vehicle_from_spec(spec, extra)
     thrusts = parse_pairs(thrust, "--thrust", "DOF=TAU", DOFS)
-    write_output(run_simulation(v, thrusts, schedule, duration, dt, compare, plot), out)
+    chain = None if ideal_thrusters else actuator_chain(spec)
+    write_output(run_simulation(v, thrusts, schedule, duration, dt, compare, plot, chain), out)

@@ -81,3 +81,8 @@ class AssumptionWarning(AuvModelWarning):
 
 class MatrixWarning(AuvModelWarning):
     """A mass-like matrix is asymmetric beyond the threshold or not positive definite."""
+
+
+class DisagreementWarning(AuvModelWarning):
+    """The sources of one quantity disagree beyond their own uncertainty (a heterogeneity
+    test flagged them); the merged nominal matches none of them well."""

@@ -132,3 +132,5 @@ def _load_all() -> None:
     from . import (decay_setup, dialects, fluent_transcript, mcc, mesh_table,  # noqa: F401
                    published_fit, sweepfile, thrust, thrust_schedule, timing, timing_events,
                    tracks, wamit, waypoints)
+    from . import propeller_thrust, thruster_layout  # noqa: F401  (thrusters)
+    from . import model_files, simulator_models  # noqa: F401  (simulator model imports)

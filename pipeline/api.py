@@ -167,8 +167,9 @@ class VehicleModel:
     M_RB, M_A, M : numpy.ndarray
         6×6 rigid-body, added and total mass matrices [kg, kg m, kg m²], read-only.
     D_L, D_Q : numpy.ndarray
-        6×6 diagonal linear [N s/m | N m s/rad] and quadratic [N s²/m² | N m s²/rad²]
-        damping, the spec's nominals: D(ν) = D_L + D_Q·diag(|ν|).
+        6×6 linear [N s/m | N m s/rad] and quadratic [N s²/m² | N m s²/rad²] damping: the
+        spec's nominals on the diagonal, its ``damping_matrix`` coupling off it;
+        D(ν) = D_L + D_Q·diag(|ν|).
     reference_point : numpy.ndarray
         The spec's reference point [m], where every matrix is taken.
     assumptions : tuple of str
@@ -187,8 +188,8 @@ class VehicleModel:
         self.M_RB = _frozen(mass_matrix(self.plant.body))
         self.M_A = _frozen(self.plant.added_mass)
         self.M = _frozen(self.plant.mass)
-        self.D_L = _frozen(np.diag(self.plant.linear))
-        self.D_Q = _frozen(np.diag(self.plant.quadratic))
+        self.D_L = _frozen(self.plant.law.linear)        # with the damping_matrix coupling
+        self.D_Q = _frozen(self.plant.law.quadratic)
         ref = ((spec.get("frame") or {}).get("reference_point") or {}).get("position")
         self.reference_point = _frozen(ref if ref is not None else np.zeros(3))
 

@@ -42,7 +42,8 @@ def corpus_tracking() -> Path:
 def ciscrea_build(tmp_path_factory):
     """`auvmodel build fixtures/ciscrea/manifest.yaml`, run once per session for the tests
     that only read its outputs: (output folder, the spec as loaded YAML, the click result).
-    Tests must not write into the folder or change the spec."""
+    Tests must not write into the folder or change the spec.  The build takes seconds, so
+    every test using this fixture is marked slow (below)."""
     import yaml
     from click.testing import CliRunner
 
@@ -51,6 +52,13 @@ def ciscrea_build(tmp_path_factory):
     res = CliRunner().invoke(cli, ["build", str(CISCREA / "manifest.yaml"), "--outdir", str(out)])
     assert res.exit_code == 0, res.stderr
     return out, yaml.safe_load((out / "CISCREA.yaml").read_text()), res
+
+
+def pytest_collection_modifyitems(config, items):
+    """A test that needs the whole CISCREA build (``ciscrea_build``) is a slow test."""
+    for item in items:
+        if "ciscrea_build" in getattr(item, "fixturenames", ()):
+            item.add_marker(pytest.mark.slow)
 
 
 def decoupled_spec(second_source: bool = True) -> dict:

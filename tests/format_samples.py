@@ -6,7 +6,7 @@ from __future__ import annotations
 
 FAMILIES = {"table", "report", "residuals", "sweep-file", "published-fit", "added-mass",
             "wamit-out", "hydrostatics", "mesh", "thrust-table", "timing-log", "track",
-            "decay-setup", "mesh-study", "waypoints", "thrust-schedule"}
+            "decay-setup", "mesh-study", "waypoints", "thrust-schedule", "simulator-model"}
 
 SAMPLES = {
     # CFD drag exports
@@ -57,6 +57,47 @@ SAMPLES = {
     "thrust-schedule": ("t (s),X (N),Y (N),Z (N),K (N m),M (N m),N (N m)\n0,5,0,0,0,0,0\n"
                         "10,0,0,0,0,0,0.5\n", ".csv"),
 }
+# thrusters: one propeller's bollard table, a thruster layout
+SAMPLES.update({
+    "propeller-thrust": ("# dead_band: 20\ncommand (%),forward (N),reverse (N)\n30,0.5,0.3\n"
+                         "100,9.0,6.5\n", ".csv"),
+    "thruster-layout": ("auvmodel_thrusters: 1\nthrusters:\n  - {name: T1, position: [0, 0, 0],"
+                        " direction: [1, 0, 0], quadratic: [0.001, 0.0007], "
+                        "command_limits: [-100, 100]}\n", ".yaml"),
+})
+FAMILIES |= {"thruster-layout"}
+
+# simulator model files (import): text samples; the MAT one is binary, made on demand
+SAMPLES.update({
+    "gz-sdf": ('<?xml version="1.0"?>\n<sdf version="1.9"><model name="m"><link name="b"/>'
+               '<plugin filename="gz-sim-hydrodynamics-system" '
+               'name="gz::sim::systems::Hydrodynamics"><link_name>b</link_name>'
+               '<xU>-1</xU></plugin></model></sdf>\n', ".sdf"),
+    "uuv-xacro": ('<?xml version="1.0"?>\n<robot name="r"><gazebo><plugin name="p" '
+                  'filename="libuuv_underwater_object_ros_plugin.so"><link name="b">'
+                  '<volume>0.1</volume><center_of_buoyancy>0 0 0.01</center_of_buoyancy>'
+                  '<hydrodynamic_model><type>fossen</type><added_mass>' + " ".join(
+                      ["1"] + ["0"] * 35) + '</added_mass><linear_damping>-1 -1 -1 -1 -1 -1'
+                  '</linear_damping><quadratic_damping>-2 -2 -2 -2 -2 -2</quadratic_damping>'
+                  '</hydrodynamic_model></link></plugin></gazebo></robot>\n', ".xacro"),
+    "uuv-params": ("mass: 10.0\nMa: [1, 1, 1, 0.1, 0.1, 0.1]\nlinear_damping: [-1, -1, -1, "
+                   "-1, -1, -1]\nquad_damping: [-2, -2, -2, -2, -2, -2]\n", ".yaml"),
+    "model-json": ('{"format": "auvmodel-fossen-model", "D_L": null, "D_Q": null}\n',
+                      ".json"),
+    "mss-mat": (b"", ".mat"),
+})
+BINARY = {"mss-mat"}
+
+
+def mat_sample() -> bytes:
+    import io
+
+    import numpy as np
+    import scipy.io
+    buf = io.BytesIO()
+    scipy.io.savemat(buf, {"vessel": {"MA": np.eye(6), "D": np.eye(6), "main": {"m": 10.0}}})
+    return buf.getvalue()
+
 
 RECORD = {"starccm-report": "ReportTable", "fluent-transcript": "ResidualHistory",
           "published-fit": "PublishedFits", "published-fit-csv": "PublishedFits",
@@ -67,6 +108,9 @@ RECORD = {"starccm-report": "ReportTable", "fluent-transcript": "ResidualHistory
           "tracker-text": "TrackSet", "tracker-autotracker": "TrackSet",
           "dltdv-xypts": "TrackSet", "plain-track": "TrackSet", "mesh-study": "MeshTable",
           "waypoints": "Waypoints", "thrust-schedule": "ThrustSchedule"}
+RECORD.update({"propeller-thrust": "PropellerThrust", "thruster-layout": "ThrusterLayout"})
+RECORD.update({f: "SimulatorModel" for f in ("gz-sdf", "uuv-xacro", "uuv-params",
+                                              "model-json", "mss-mat")})
 RECORD.update({f: "Table" for f in SAMPLES if f not in RECORD})
 
 # options a format needs to read its sample (no density is ever defaulted)

@@ -13,7 +13,7 @@ from auvmodel.pipeline.build.manifest_schema import AM_MESH, COMPENSATOR, SECTIO
 
 from conftest import BAD, CISCREA
 
-PATH_KEYS = re.compile(r"\b(file|pool|thrust_table|mesh|primitives): ([^,}\s]+)")
+PATH_KEYS = re.compile(r"\b(file|pool|thrust_table|mesh|primitives|layout): ([^,}\s]+)")
 
 
 def ciscrea_text() -> str:

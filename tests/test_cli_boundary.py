@@ -11,15 +11,11 @@ from auvmodel.cli.common import EXIT_CODES
 from auvmodel.cli.main import cli
 
 ROOT = Path(__file__).resolve().parents[1]
-CISCREA = ROOT / "fixtures" / "ciscrea" / "manifest.yaml"
 
 
-@pytest.fixture(scope="module")
-def ciscrea_spec(tmp_path_factory):
-    out = tmp_path_factory.mktemp("boundary")
-    res = CliRunner().invoke(cli, ["build", str(CISCREA), "--outdir", str(out)])
-    assert res.exit_code == 0, res.output
-    return out / "CISCREA.yaml"
+@pytest.fixture
+def ciscrea_spec(ciscrea_build):
+    return ciscrea_build[0] / "CISCREA.yaml"           # the session's build, read only
 
 
 def test_simulate_with_zero_duration_is_bad_input_not_a_traceback(ciscrea_spec):
@@ -31,8 +27,12 @@ def test_simulate_with_zero_duration_is_bad_input_not_a_traceback(ciscrea_spec):
 
 
 def test_export_uuv_prints_each_warning_once(ciscrea_spec, tmp_path):
+    # the CISCREA spec has no volume: refused unless declared neutrally buoyant
     res = CliRunner().invoke(cli, ["export", str(ciscrea_spec), "--kind", "uuv",
                                    "-o", str(tmp_path / "v.urdf.xacro")])
+    assert res.exit_code == 1 and "no displaced volume" in res.stderr
+    res = CliRunner().invoke(cli, ["export", str(ciscrea_spec), "--kind", "uuv",
+                                   "--neutrally-buoyant", "-o", str(tmp_path / "v.urdf.xacro")])
     assert res.exit_code == 0, res.output
     warnings = [line for line in res.stderr.splitlines() if line.startswith("warning:")]
     assert warnings, "the CISCREA spec has no volume: the export warns about buoyancy"

@@ -103,6 +103,7 @@ def after_a(workdir):
 PAIRS = [(a, b) for a, b in itertools.product(COMMANDS, COMMANDS) if a != b]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("a, b", PAIRS, ids=[f"{a}-then-{b}" for a, b in PAIRS])
 def test_b_never_changes_the_blocks_a_owns(workdir, after_a, a, b):
     spec = workdir / f"{a}-then-{b}.yaml".replace(" ", "_")

@@ -37,6 +37,7 @@ def wheel(tmp_path_factory) -> Path:
     return next(out.glob("auvmodel-*.whl"))
 
 
+@pytest.mark.slow
 def test_wheel_holds_only_the_auvmodel_packages(wheel):
     names = zipfile.ZipFile(wheel).namelist()
     tops = {n.split("/")[0] for n in names if not n.split("/")[0].endswith(".dist-info")}
@@ -48,6 +49,7 @@ def test_wheel_holds_only_the_auvmodel_packages(wheel):
     assert "auvmodel = auvmodel.cli.main:main" in zipfile.ZipFile(wheel).read(entry).decode()
 
 
+@pytest.mark.slow
 def test_normal_install_imports_and_runs(wheel, tmp_path):
     target = tmp_path / "site"
     subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps",

@@ -23,7 +23,7 @@ from auvmodel.parsers.registry import Format
 
 from conftest import BAD, CISCREA
 
-from format_samples import FAMILIES, READ_OPTIONS, RECORD, SAMPLES
+from format_samples import BINARY, FAMILIES, READ_OPTIONS, RECORD, SAMPLES, mat_sample
 
 
 def sample_path(tmp_path, fmt, name="sample"):
@@ -31,7 +31,10 @@ def sample_path(tmp_path, fmt, name="sample"):
     if text is None:
         return CISCREA / "starccm" / "surge.yaml"
     path = tmp_path / (name + suffix if name == "sample" else name)
-    path.write_text(text, encoding="utf-8")
+    if fmt in BINARY:
+        path.write_bytes(mat_sample())
+    else:
+        path.write_text(text, encoding="utf-8")
     return path
 
 
@@ -54,7 +57,7 @@ def test_detection_by_sniffing_and_by_suffix(tmp_path, fmt):
     assert type(record).__name__ == RECORD[fmt]
     if fmt not in ("sweep-file", "published-fit"):
         assert record.format == fmt
-    if SAMPLES[fmt][0] is not None:                               # no suffix at all
+    if SAMPLES[fmt][0] is not None and fmt not in BINARY:         # no suffix at all
         assert registry.detect(sample_path(tmp_path, fmt, "no_suffix")).name == fmt
 
 

@@ -70,10 +70,13 @@ def test_report_and_plot(built):
 
 @pytest.mark.slow
 def test_gate_failure_exits_3_and_manifest_errors_name_the_line(tmp_path):
-    text = MANIFEST.read_text().replace("max_margin_percent: 200", "max_margin_percent: 10")
-    text += "plots: false\n"                            # the gate is all this build checks
+    import yaml
+    data = yaml.safe_load(MANIFEST.read_text())
+    data["gates"]["max_margin_percent"] = 10
+    data["plots"] = False                       # the gate is all this build checks: no plots
+    data.pop("uncertainty", None)               # and no uncertainty study
     strict = CISCREA / "manifest-strict.tmp.yaml"
-    strict.write_text(text)
+    strict.write_text(yaml.safe_dump(data, sort_keys=False))
     try:
         res = CliRunner().invoke(cli, ["build", str(strict), "--outdir", str(tmp_path)])
         assert res.exit_code == 3 and "gate FAIL: margin surge" in res.stderr

@@ -83,6 +83,7 @@ def width(e):
 
 # --- synthetic ground truth --------------------------------------------------------------------
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_synthetic_pendulum_recovered_within_interval(seed):
     setup = pendulum_setup()
@@ -103,6 +104,7 @@ def test_synthetic_pendulum_recovered_within_interval(seed):
     assert 2 * math.pi / wn < run.period < 2 * math.pi / wn * 1.01
 
 
+@pytest.mark.slow
 def test_pixel_rounding_alone_recovered():
     setup = pendulum_setup()
     run = fit(setup, synthetic_track(setup, 20.0, noise_px=0.0))

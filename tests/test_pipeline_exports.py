@@ -77,10 +77,12 @@ def _plugin_values(root):
 
 def test_gz_sdf_damping_negative_flu_and_every_diagonal(tmp_path):
     spec = _spec()
-    spec["damping_matrix"] = {"linear": np.diag(LIN).tolist(), "quadratic": np.diag(QUAD).tolist()}
+    # the coupling terms only: a DOF's own damping is its damping.<dof> nominal
+    spec["damping_matrix"] = {"linear": np.zeros((6, 6)).tolist(),
+                              "quadratic": np.zeros((6, 6)).tolist()}
     spec["damping_matrix"]["linear"][1][5] = 0.2      # sway-yaw coupling (FRD)
     spec["damping_matrix"]["linear"][0][4] = 0.1      # surge-pitch
-    spec["damping_matrix"]["linear"][4][4] = 0.5
+    spec["damping"]["pitch"] = {"nominal": {"linear": 0.5, "quadratic": 0.0}, "sources": {}}
     spec["damping_matrix"]["quadratic"][0][2] = 0.5   # surge force from |w|w
     p = tmp_path / "v.sdf"
     rep = export(spec, "gz-sim", p)
@@ -93,6 +95,9 @@ def test_gz_sdf_damping_negative_flu_and_every_diagonal(tmp_path):
     assert v["link_name"] == "base_link"
     for i, (a, u) in enumerate(zip("xyzkmn", "UVWPQR")):
         lin = 0.5 if a == "m" else LIN[i]
+        if a == "m":
+            assert float(v[f"{a}{u}abs{u}"]) == 0
+            continue
         assert float(v[f"{a}{u}"]) == pytest.approx(-lin)             # every diagonal
         assert float(v[f"{a}{u}abs{u}"]) == pytest.approx(-QUAD[i])
     assert not any(k.endswith(("UU", "VV", "WW", "PP", "QQ", "RR")) and "abs" not in k
@@ -213,17 +218,20 @@ def test_unknown_kind_and_option(tmp_path):
 
 def test_uuv_plugin_frd_matrices_flu_cob(tmp_path):
     p = tmp_path / "v_uuv.urdf.xacro"
-    rep = _quiet(export, _spec(), "uuv", p)
+    # matrices kept at the reference point here (the default link origin is the CG)
+    rep = _quiet(export, _spec(), "uuv", p, link_origin="reference")
     assert rep.files == [str(p), str(tmp_path / "v_uuv_params.yaml")]
     root = ET.parse(p).getroot()
-    plugin = root.find("plugin")
+    assert root.tag == "robot"                  # a <gazebo> under <robot>: the converter's place
+    plugin = root.find("gazebo/plugin")
     assert plugin.get("filename") == "libuuv_underwater_object_ros_plugin.so"
     assert float(plugin.find("fluid_density").text) == 1023.0
     link = plugin.find("link")
     assert float(link.find("volume").text) == 0.0152
     assert link.find("neutrally_buoyant").text == "0"
     cob = [float(x) for x in link.find("center_of_buoyancy").text.split()]
-    assert cob == [0.01, 0.02, 0.05]                      # FLU: CB above the origin → z > 0
+    # relative to the CG (Gazebo classic's body frame), FLU: r_b - r_g = (0, -0.04, -0.08) FRD
+    assert cob == [0.0, 0.04, 0.08]
     hm = link.find("hydrodynamic_model")
     assert hm.find("type").text == "fossen"
     assert hm.find("volume") is None and hm.find("center_of_buoyancy") is None
@@ -239,7 +247,7 @@ def test_uuv_plugin_frd_matrices_flu_cob(tmp_path):
 def test_uuv_params_yaml(tmp_path):
     p = tmp_path / "v.xml"
     _quiet(export_uuv, _spec(), p, params_path=tmp_path / "params.yaml",
-           dimensions=(0.5, 0.4, 0.3))
+           dimensions=(0.5, 0.4, 0.3), link_origin="reference")
     params = yaml.safe_load((tmp_path / "params.yaml").read_text())
     assert params["mass"] == 15.5 and params["density"] == 1023.0
     assert params["volume"] == 0.0152 and params["base_link"] == "base_link"
@@ -251,16 +259,24 @@ def test_uuv_params_yaml(tmp_path):
     assert params["length"] == 0.5
 
 
-def test_uuv_warns_on_off_diagonal_quadratic_and_no_volume(tmp_path):
+def test_uuv_off_diagonal_quadratic_and_no_volume_refused_or_dropped_when_asked(tmp_path):
     spec = _spec()
-    spec["damping_matrix"] = {"linear": np.diag(LIN).tolist(),
-                              "quadratic": (np.diag(QUAD) + 0.3 * np.eye(6, k=1) * (np.arange(6) < 2)[:, None]).tolist()}
+    spec["damping_matrix"] = {"linear": np.zeros((6, 6)).tolist(),
+                              "quadratic": (0.3 * np.eye(6, k=1) * (np.arange(6) < 2)[:, None]).tolist()}
     del spec["rigid_body"]["volume"], spec["rigid_body"]["buoyancy"]
+    with pytest.raises(ExportError, match="only the diagonal of quadratic_damping"):
+        _quiet(export_uuv, spec, tmp_path / "v.xml", params_path=False)
+    with pytest.raises(ExportError, match="no displaced volume"):
+        _quiet(export_uuv, spec, tmp_path / "v.xml", params_path=False,
+               drop_quadratic_cross=True)
+    assert not (tmp_path / "v.xml").exists()
     with pytest.warns(ExportWarning) as rec:
-        export_uuv(spec, tmp_path / "v.xml", params_path=False)
+        export_uuv(spec, tmp_path / "v.xml", params_path=False, drop_quadratic_cross=True,
+                   neutrally_buoyant=True)
     msgs = " ".join(str(w.message) for w in rec)
-    assert "off-diagonal quadratic" in msgs and "neutrally_buoyant" in msgs
-    link = ET.parse(tmp_path / "v.xml").getroot().find("plugin/link")
+    assert "off-diagonal quadratic damping dropped" in msgs and "surge-sway 0.3" in msgs
+    assert "neutrally_buoyant" in msgs
+    link = ET.parse(tmp_path / "v.xml").getroot().find("gazebo/plugin/link")
     assert link.find("neutrally_buoyant").text == "1"
     quad = [float(x) for x in link.find("hydrodynamic_model/quadratic_damping").text.split()]
     assert quad == pytest.approx([-q for q in QUAD])

@@ -182,8 +182,9 @@ def test_simulate_mission_command(tmp_path):
     heavy["damping"]["surge"]["nominal"]["quadratic"] *= 2
     b.write_text(specs.dump(heavy))
     report = tmp_path / "m.yaml"
-    res = CliRunner().invoke(cli, ["simulate", str(a), str(b), "--mission",
-                                   str(MISSIONS / "straight_leg.csv"),
+    leg = tmp_path / "leg.csv"          # the straight leg, half as long: settled by 30 m
+    leg.write_text("x (m),y (m)\n0,0\n30,0\n")
+    res = CliRunner().invoke(cli, ["simulate", str(a), str(b), "--mission", str(leg),
                                    "--current", "0.0", "0.1", "-o", str(tmp_path / "m.csv"),
                                    "--report", str(report)])
     assert res.exit_code == 0, res.stderr

@@ -700,6 +700,18 @@ CFX refits of Table 7 CFX rows (expected result for `cfx/surge.yaml` and
 * The STAR-CCM+ fits of Table 8 are reproduced to the printed digits for
   surge, sway and heave; the yaw fit is close but not identical
   (0.1479 x² + 0.001328 x, RMSE 0.009881 printed).
+
+## Thrusters (assumed)
+
+The six propellers of Table 1 ("2 vertical and 4 horizontal") and their bollard
+thrust are assumptions of the shape of Fig. 11 and Table 10, written by
+`tools/make_ciscrea_thrusters.py` into `thrusters/` (its README gives every
+number): four horizontal propellers vectored at ±45° at the corners
+(±0.15, ±0.15, 0) m, two vertical ones at (0, ∓0.16, 0) m pushing down, all in
+the CG's horizontal plane (so T has rank 5 and pitch is not controlled); one
+bollard table for all six (forward 10 N at signal 120, reverse 1/√2 of it,
+dead band below 25), chosen so that the attainable yaw torque is Table 10's
+6 N·m. No thruster time constant is known.
 """
 
 
@@ -870,7 +882,7 @@ before it: none of them may be skipped silently. `sweep-missing-run.yaml` points
 
 # written by hand or by other generators: kept when this one rewrites its folders
 KEEP = {OUT_CISCREA / "manifest.yaml", OUT_CISCREA / "published" / "starccm_table8_yaw.yaml",
-        OUT_CISCREA / "pool"}
+        OUT_CISCREA / "pool", OUT_CISCREA / "thrusters"}
 
 
 def _clear(folder) -> None:

@@ -117,6 +117,8 @@ def checks_block(a: np.ndarray, threshold: float) -> dict:
                          "threshold_percent": 100 * threshold, "flagged": sym.flagged,
                          "measure": "|a_ij - a_ji| / sqrt(|a_ii a_jj|)"},
             "positive_definite": pd.positive_definite,
+            # the verdict with the tolerance of matrix_checks.mass_check (exports' rule)
+            "definiteness": mc.classify(a)[0], "definiteness_rtol": mc.PD_RTOL,
             "eigenvalues_of_symmetric_part": pd.eigenvalues.tolist(),
             "diagonal_simplification": dropped}
 
@@ -205,8 +207,11 @@ def merged_block(sources: dict[str, dict], threshold: float) -> dict:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)      # all-NaN entries → 0 below
         mean = np.where(informed, np.nanmean(mats, axis=0), 0.0)
-        low = np.where(informed, np.nanmin(mats, axis=0), 0.0)
-        high = np.where(informed, np.nanmax(mats, axis=0), 0.0)
+        # a source's stated uncertainty (± percent of each entry) widens the span
+        pct = np.array([float(s.get("uncertainty_percent") or 0.0)
+                        for s in sources.values()])[:, None, None] / 100.0
+        low = np.where(informed, np.nanmin(mats - pct * np.abs(mats), axis=0), 0.0)
+        high = np.where(informed, np.nanmax(mats + pct * np.abs(mats), axis=0), 0.0)
     out = {"matrix": mean.tolist(), "diagonal": np.diag(mean).tolist(),
            "units": {"translational": "kg", "mixed": "kg m", "rotational": "kg m^2"},
            "convention": "positive M_A = -[X_udot ...], Fossen body axes at "
@@ -214,7 +219,8 @@ def merged_block(sources: dict[str, dict], threshold: float) -> dict:
            "margin": {"interval_low": low.tolist(),
                       "interval_high": high.tolist(), "n_sources": len(mats),
                       "method": "matrix = mean of the sources; interval = their span per "
-                                "entry"},
+                                "entry, each source widened by its stated "
+                                "uncertainty_percent"},
            "checks": checks_block(mean, threshold)}
     full = [n for n, s in sources.items() if s.get("entries") is None]
     if len(full) >= 2:

@@ -13,9 +13,10 @@ from auvmodel.pipeline.core import spec as specs
 from auvmodel.pipeline.stages import damping_merge
 from auvmodel.pipeline.core.atomic import write_atomic
 from auvmodel.pipeline.build.manifest import Manifest, read_manifest
+from auvmodel.pipeline.build import build_thrusters
 from auvmodel.pipeline.build.manifest_schema import AM_FILE
 
-AM_KEYS = set(AM_FILE.allowed) - {"file"}      # a file source's AddedMassOptions
+AM_KEYS = set(AM_FILE.allowed) - {"file", "uncertainty_percent"}   # AddedMassOptions
 
 
 @dataclass(frozen=True)
@@ -44,7 +45,8 @@ def _rigid_body(m: Manifest, spec: dict, command: str) -> dict:
             mass=rb["mass"], r_g=rb.get("cg", [0.0, 0.0, 0.0]),
             moments=rb["inertia"], products=rb.get("products", [0.0, 0.0, 0.0]),
             products_sign=rb.get("products_sign", "fossen"),
-            about=rb.get("about", "cg"), volume=rb.get("volume"), r_b=rb.get("cb"))
+            about=rb.get("about", "cg"), volume=rb.get("volume"), r_b=rb.get("cb"),
+            dimensions=rb.get("dimensions"), tolerances=rb.get("tolerances"))
 
 
 def _added_mass(m: Manifest, spec: dict, command: str) -> dict:
@@ -74,6 +76,8 @@ def _added_mass(m: Manifest, spec: dict, command: str) -> dict:
             else:
                 sources.append(source_from_file(m.file(item["file"], "added_mass", i, "file"),
                                                 AddedMassOptions(**opts)))
+            if item.get("uncertainty_percent"):     # widens this source's entries (merge)
+                sources[-1].block["uncertainty_percent"] = float(item["uncertainty_percent"])
     with m.stage("added_mass"):
         return update_spec(spec, sources, command) if sources else spec
 
@@ -112,6 +116,12 @@ def _damping(m: Manifest, spec: dict, command: str) -> dict:
     for dof, w in weights.items():
         with m.stage("damping"):
             damping_merge.remerge(spec, dof, w)
+    merge = m.data.get("merge") or {}
+    for dof in spec["damping"] if merge else ():      # the manifest's method per DOF
+        with m.stage("merge"):
+            damping_merge.remerge(spec, dof, None,
+                                  (merge.get("methods") or {}).get(dof, merge.get("method")),
+                                  merge.get("floor_percent"))
     for dof, o in ((m.data.get("overrides") or {}).get("damping") or {}).items():
         if dof not in spec["damping"]:
             raise m.doc.error(f"override for {dof}, which has no damping source",
@@ -142,13 +152,8 @@ def _compensator(m: Manifest, spec: dict, command: str) -> dict:
 
 def evaluate_gates(spec: dict, gates: dict) -> list[dict]:
     out = []
-    if "max_margin_percent" in gates:
-        limit = float(gates["max_margin_percent"])
-        for dof, e in spec.get("damping", {}).items():
-            pct = ((e.get("margin") or {}).get("quadratic") or {}).get("percent")
-            out.append({"name": f"margin {dof}", "passed": pct is None or pct <= limit,
-                        "detail": f"quadratic margin {pct if pct is None else round(pct, 3)} % "
-                                  f"(limit {limit:g} %)"})
+    from auvmodel.pipeline.build.quality import margin_gates
+    out += margin_gates(spec, gates)        # linear, quadratic, spread, disagreement
     if "max_rmse" in gates:
         limit = float(gates["max_rmse"])
         for dof, e in spec.get("damping", {}).items():
@@ -164,15 +169,25 @@ def evaluate_gates(spec: dict, gates: dict) -> list[dict]:
         out.append({"name": f"operating range {dof}", "passed": ok,
                     "detail": f"[{lo:g}, {hi:g}] against the fitted |v| <= "
                               f"{'none' if fitted is None else f'{fitted[1]:g}'}"})
-    if gates.get("positive_definite") and spec.get("added_mass", {}).get("checks"):
-        ok = spec["added_mass"]["checks"]["positive_definite"]
-        out.append({"name": "added mass positive definite", "passed": bool(ok),
-                    "detail": "smallest eigenvalue "
-                              f"{spec['added_mass']['checks']['eigenvalues_of_symmetric_part'][0]:.4g}"})
+    am = spec.get("added_mass") or {}
+    if gates.get("positive_definite") and am.get("matrix") is not None:
+        # the exporters' rule (matrix_checks.mass_check), so the gate cannot pass what an
+        # export refuses, nor fail what it writes
+        import numpy as np
+
+        from auvmodel.pipeline.vehicle.matrix_checks import mass_check
+        m_rb = (spec.get("rigid_body") or {}).get("mass_matrix")
+        c = mass_check(np.array(am["matrix"], float),
+                       None if m_rb is None else np.array(m_rb, float))
+        out.append({"name": "added mass positive definite", "passed": not c.refused,
+                    "detail": c.message})
     return out
 
 
-def build(manifest_path: str, outdir: str, command: str) -> BuildResult:
+def build(manifest_path: str, outdir: str, command: str, force_exports: bool = False
+          ) -> BuildResult:
+    """Every stage of a manifest; the exports only when every gate passed (or
+    ``force_exports``: then they are written beside the failing report, which says so)."""
     m = read_manifest(manifest_path)
     fluid = m.data.get("fluid") or {}
     rp = m.data.get("reference_point")
@@ -186,20 +201,20 @@ def build(manifest_path: str, outdir: str, command: str) -> BuildResult:
         spec = _rigid_body(m, spec, command)
         spec = _added_mass(m, spec, command)
         spec = _damping(m, spec, command)
+        spec = _coupling(m, spec, command)
+        spec = build_thrusters.put(m, spec, command)      # before the compensator's limit
         spec = _compensator(m, spec, command)
     caught = [str(w.message) for w in record]
+    # every re-merge of a stage warns about the sources it had then; the report and the
+    # terminal keep the verdict on the final sources only
+    caught = [c for c in caught if not (c.startswith("damping ") and "disagree" in c)]
+    caught += [f"damping {dof}: {e['margin']['disagreement']['note']}"
+               for dof, e in spec.get("damping", {}).items()
+               if ((e.get("margin") or {}).get("disagreement") or {}).get("flagged")]
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
     files = []
     spec_path = out / f"{_slug(m.name)}.yaml"
-    for i, kind in enumerate(m.data.get("exports") or []):
-        from auvmodel.pipeline.exports.common import export
-        suffix = {"gz-sim": ".sdf", "uuv": "_uuv.urdf.xacro", "mss-mat": ".mat",
-                  "json": ".json"}[kind]
-        path = out / f"{_slug(m.name)}{suffix}"
-        with m.stage("exports", i):
-            export(spec, kind, str(path))
-        files.append(str(path))
     plots = []
     if spec.get("damping") and m.data.get("plots", True):
         try:
@@ -209,10 +224,33 @@ def build(manifest_path: str, outdir: str, command: str) -> BuildResult:
             plots.append(str(png))
         except AuvModelError as exc:         # no matplotlib: the report says so
             caught.append(str(exc))
+    plots += build_thrusters.plot(m, spec, out, _slug(m.name), caught)
+    study = None
+    if m.data.get("uncertainty"):
+        from auvmodel.pipeline.build.quality import run_manifest_study
+        study = run_manifest_study(m, spec, out, _slug(m.name))
+        files += study[1]
     gates = evaluate_gates(spec, m.data.get("gates") or {})
+    gates += build_thrusters.gates(m, spec)
+    passed = all(g["passed"] for g in gates)
+    if m.data.get("exports") and not (passed or force_exports):
+        # a file left from an earlier run would look like this model's export
+        stale = [p for p in _export_paths(m, out) if p.exists()]
+        for p in stale:
+            p.unlink()
+        caught.append("exports not written: a quality gate failed (build --force-exports "
+                      "writes them anyway)" + (f"; removed the earlier "
+                      f"{', '.join(p.name for p in stale)}" if stale else ""))
+    elif m.data.get("exports"):
+        if not passed:
+            caught.append("exports written although a quality gate failed (--force-exports)")
+        with warnings.catch_warnings(record=True) as record:
+            warnings.simplefilter("always")
+            files += _exports(m, spec, out)
+        caught += [str(w.message) for w in record]
     write_atomic(spec_path, specs.dump(spec))
     report = out / f"{_slug(m.name)}_report.md"
-    write_atomic(report, markdown_report(spec, gates, plots, caught, m))
+    write_atomic(report, markdown_report(spec, gates, plots, caught, m, study))
     return BuildResult(str(spec_path), str(report), tuple(files + plots), tuple(gates),
                        tuple(caught))
 
@@ -221,7 +259,7 @@ def _slug(name: str) -> str:
     return "".join(c if c.isalnum() or c in "-_" else "_" for c in name).strip("_") or "vehicle"
 
 
-def markdown_report(spec: dict, gates, plots, notes, m: Manifest) -> str:
+def markdown_report(spec: dict, gates, plots, notes, m: Manifest, study=None) -> str:
     lines = [f"# {m.name}: vehicle model", "",
              f"Built from `{os.path.relpath(m.path)}` by `{spec['tool']['name']} "
              f"{spec['tool']['version']}`. Fossen body axes (x forward, y starboard, z down) at "
@@ -229,10 +267,17 @@ def markdown_report(spec: dict, gates, plots, notes, m: Manifest) -> str:
              "entries, tau = -(D_L + D_Q|nu|) nu.", "", "## Damping", "",
              "| DOF | linear | quadratic | linear margin | quadratic margin | sources |",
              "|---|---|---|---|---|---|"]
+    if spec.get("damping"):
+        from auvmodel.pipeline.build.quality import disagreement_lines, uncertainty_lines
+        tail = disagreement_lines(spec) + ([] if study is None else uncertainty_lines(*study))
+    else:
+        tail = []
     for dof, e in spec.get("damping", {}).items():
         nom, mg = e["nominal"], e.get("margin") or {}
         def pct(term):
             p = (mg.get(term) or {}).get("percent")
+            if mg.get("n_sources") == 1:
+                return "not measured (one source)"
             return "-" if p is None else f"{p:.3g} %"
         over = " (override)" if e.get("override") else ""
         lines.append(f"| {dof} | {nom['linear']:.5g}{over} | {nom['quadratic']:.5g}{over} | "
@@ -242,7 +287,7 @@ def markdown_report(spec: dict, gates, plots, notes, m: Manifest) -> str:
         c = am["checks"]
         lines += ["", "## Added mass", "",
                   "Diagonal: " + ", ".join(f"{v:.5g}" for v in am["diagonal"]) + ".",
-                  f"Positive definite: {'yes' if c['positive_definite'] else 'NO'}; worst "
+                  f"M_A: {c.get('definiteness', 'positive definite' if c['positive_definite'] else 'NOT positive definite')}; worst "
                   f"asymmetric pair {c['symmetry']['worst_pair']} "
                   f"({c['symmetry']['worst_relative_percent']:.3g} %).",
                   "Sources: " + ", ".join(am["sources"]) + "."]
@@ -252,10 +297,12 @@ def markdown_report(spec: dict, gates, plots, notes, m: Manifest) -> str:
                   f"{c['delta']['range'][1]:.4g}], margin "
                   f"{c['margins']['compensated']['percent']:.3g} % (recentred "
                   f"{c['margins']['recentred']['percent']:.3g} %)."]
+    lines += tail
+    lines += build_thrusters.report_lines(spec)
     if gates:
         lines += ["", "## Quality gates", "", "| gate | result | detail |", "|---|---|---|"]
-        lines += [f"| {g['name']} | {'pass' if g['passed'] else 'FAIL'} | {g['detail']} |"
-                  for g in gates]
+        lines += [f"| {g['name']} | {g.get('status') or ('pass' if g['passed'] else 'FAIL')} "
+                  f"| {g['detail']} |" for g in gates]
     if plots:
         lines += ["", "## Plots", ""] + [f"![{Path(p).stem}]({Path(p).name})" for p in plots]
     if notes:
@@ -264,6 +311,54 @@ def markdown_report(spec: dict, gates, plots, notes, m: Manifest) -> str:
 
 
 __all__ = ["build", "BuildResult", "evaluate_gates"]
+
+
+SUFFIX = {"gz-sim": ".sdf", "uuv": "_uuv.urdf.xacro", "mss-mat": ".mat", "json": ".json"}
+
+
+def _export_paths(m: Manifest, out: Path) -> list[Path]:
+    paths = []
+    for item in m.data.get("exports") or []:
+        kind = item if isinstance(item, str) else item["kind"]
+        name = item.get("file") if isinstance(item, dict) else None
+        paths.append(out / (name or f"{_slug(m.name)}{SUFFIX[kind]}"))
+        if kind == "uuv":
+            from auvmodel.pipeline.exports.uuv import default_params_path
+            paths.append(default_params_path(paths[-1]))
+    return paths
+
+
+def _exports(m: Manifest, spec: dict, out: Path) -> list[str]:
+    """The manifest's exports: a kind, or {kind: KIND, OPTION: value ...}."""
+    from auvmodel.pipeline.exports.common import export
+    files = []
+    for i, item in enumerate(m.data.get("exports") or []):
+        kind, options = (item, {}) if isinstance(item, str) else (
+            item["kind"], {k: v for k, v in item.items() if k not in ("kind", "file")})
+        if "link_at" in options:
+            options["link_origin"] = options.pop("link_at")
+        for key in ("link_origin", "dimensions"):
+            if isinstance(options.get(key), list):
+                options[key] = tuple(options[key])
+        path = [p for p in _export_paths(m, out) if not p.name.endswith("_params.yaml")][i]
+        with m.stage("exports", i):
+            rep = export(spec, kind, str(path), **options)
+        files += rep.files
+    return files
+
+
+def _coupling(m: Manifest, spec: dict, command: str) -> dict:
+    """The manifest's ``damping_matrix`` entries as one coupling source, 'manifest'."""
+    items = m.data.get("damping_matrix")
+    if not items:
+        return spec
+    from auvmodel.pipeline.stages.damping_matrix import from_entries, put_coupling
+    with m.stage("damping_matrix"):
+        lin, quad, entries = from_entries(items)
+        return put_coupling(spec, "manifest", lin if entries["linear"] else None,
+                            quad if entries["quadratic"] else None, "build", "manifest",
+                            {"entries": {k: v for k, v in entries.items() if v},
+                             "inputs": [{"path": m.path, "read_as": "manifest"}]})
 
 
 def build_job(manifest: str, outdir: str) -> dict:

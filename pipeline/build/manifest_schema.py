@@ -12,9 +12,12 @@ from auvmodel.parsers.yamlfile import Located
 
 from auvmodel.pipeline.exports import KINDS as EXPORT_KINDS
 
+from dataclasses import dataclass
+
+from auvmodel.pipeline.build.manifest_actuators import ACTUATORS          # thrusters
 from auvmodel.pipeline.build.manifest_types import (Bool, Choice, DofMap, Dof, Int, Key,
-                                                    ListOf, Num, Section, Sources, Str, Units,
-                                                    Vec, label)
+                                                    ListOf, Num, Section, Sources, Str, Type,
+                                                    Units, Vec, label)
 
 EXPORTS = tuple(EXPORT_KINDS)          # the one table of export kinds
 MODELS = ("both", "linear", "quadratic", "auto")
@@ -58,6 +61,17 @@ REFERENCE = Section("reference_point", (
     Key("position", XYZ, "position of the point in body axes", "m", default=[0.0, 0.0, 0.0]),
 ), "the point every matrix and moment is taken about")
 
+RB_TOLERANCES = Section("rigid_body.tolerances", (
+    Key("mass_percent", NONNEG, "uncertainty of the mass (±)", "%", shown="0: exact"),
+    Key("inertia_percent", NONNEG, "uncertainty of each principal moment about the CG (±)",
+        "%", shown="0: exact"),
+    Key("cg", Vec(3, "dx, dy, dz", NONNEG), "uncertainty of the CG position (±)", "m",
+        shown="0: exact"),
+    Key("cb", Vec(3, "dx, dy, dz", NONNEG), "uncertainty of the CB position (±)", "m",
+        shown="0: exact"),
+), "intervals of the rigid-body numbers, sampled by the uncertainty study",
+    command="rigid-body")
+
 RIGID_BODY = Section("rigid_body", (
     Key("mass", POS, "mass of the vehicle", "kg", required=True),
     Key("cg", XYZ, "centre of gravity relative to the reference point", "m",
@@ -72,6 +86,8 @@ RIGID_BODY = Section("rigid_body", (
         "reference point)", default="cg"),
     Key("volume", POS, "displaced volume (buoyancy)", "m^3"),
     Key("cb", XYZ, "centre of buoyancy relative to the reference point", "m"),
+    Key("dimensions", Vec(3, "length, width, height", POS), "overall size (UUV Simulator's "
+        "<box>)", "m"),
 ), "mass, CG and inertia (M_RB; W and B with fluid.g)", command="rigid-body",
     flags={"--products-sign": "`products_sign:`", "--rho": "`fluid.rho`",
            "--g": "`fluid.g`"})
@@ -98,6 +114,8 @@ AM_FILE = Section("added_mass[] (file)", (
         "the file's origin)", "m",
         shown="none"),
     Key("symmetrize", Bool(), "keep (M + M^T)/2 and report what was dropped", default=False),
+    Key("uncertainty_percent", NONNEG, "stated uncertainty of every entry of this source "
+        "(±, percent of the entry), widening the span of the sources", "%", shown="0"),
 ), "a matrix file", _limit_or_period, "added-mass",
     {"in a second command": "as another source"})
 
@@ -113,12 +131,16 @@ AM_MESH = Section("added_mass[] (mesh)", (
     Key("origin_at", XYZ, "the mesh origin relative to the reference point", "m",
         shown="none"),
     Key("source", Str(), "name of the source in the spec", shown="bem"),
+    Key("uncertainty_percent", NONNEG, "stated uncertainty of every entry of this source "
+        "(±, percent of the entry), widening the span of the sources", "%", shown="0"),
 ), "a hull mesh (extra `bem`)", command="added-mass",
     flags={"--rho": "`rho:` on the source or `fluid.rho`, which a mesh source inherits"})
 
 AM_PRIMITIVES = Section("added_mass[] (primitives)", (
     Key("primitives", PATH, "SHAPES.yaml of spheres, spheroids and cylinders", required=True),
     Key("source", Str(), "name of the source in the spec", shown="primitives"),
+    Key("uncertainty_percent", NONNEG, "stated uncertainty of every entry of this source "
+        "(±, percent of the entry), widening the span of the sources", "%", shown="0"),
 ), "a first guess from primitive shapes", command="added-mass")
 
 _DAMPING_FLAGS = {"--spec-rho": "`fluid.rho`", "--reference-point": "`reference_point:`",
@@ -202,14 +224,107 @@ OVERRIDES = Section("overrides", (
     Key("damping", DofMap(OVERRIDE), "explicit damping nominals per DOF"),
 ), "numbers the sources cannot give, visible in the provenance", command="merge")
 
+MERGE_METHODS = ("weighted", "mean", "median", "inverse-variance")
+MERGE = Section("merge", (
+    Key("method", Choice(MERGE_METHODS), "how every DOF's nominal is formed from its "
+        "sources", default="weighted"),
+    Key("methods", DofMap(Choice(MERGE_METHODS)), "the method for some DOFs",
+        shown="`method`"),
+    Key("floor_percent", NONNEG, "least 95 % uncertainty of a source's force in the "
+        "disagreement test", "%", default=5.0),
+), "merge statistics of the damping sources", command="merge")
+
+UNCERTAINTY = Section("uncertainty", (
+    Key("samples", Int(), "sampled vehicles (Latin hypercube)", default=200),
+    Key("design", Choice(("lhs", "sobol")), "sampling design", default="lhs"),
+    Key("seed", NONNEG, "seed of the design", default=0.0),
+    Key("duration", POS, "length of each step response", "s", default=10.0),
+    Key("dt", POS, "RK4 step", "s", default=0.05),
+    Key("steps", DofMap(POS), "thrust steps per DOF", LOAD,
+        shown="each DOF with damping, to half its fitted range"),
+    Key("pid", DofMap(Vec(3, "kp, ki, kd")), "PID loops on a DOF's position or angle",
+        shown="none"),
+    Key("sensitivity_samples", NONNEG, "base samples of the Sobol indices (0: none)",
+        default=32.0),
+    Key("measure_next", NONNEG, "parameters re-run with a halved interval", default=3.0),
+    Key("added_mass", Choice(("all", "diagonal", "none")), "added-mass entries sampled",
+        default="all"),
+), "an uncertainty study in the report (auvmodel uncertainty)", command="uncertainty")
+
 GATES = Section("gates", (
-    Key("max_margin_percent", NONNEG, "largest quadratic margin of any DOF", "%"),
+    Key("max_margin_percent", NONNEG, "largest linear or quadratic margin of any DOF "
+        "(a compensated DOF: of the plant D_LA + delta the controller sees)", "%"),
+    Key("max_linear_margin_percent", NONNEG, "largest linear margin of any DOF", "%"),
+    Key("max_quadratic_margin_percent", NONNEG, "largest quadratic margin of any DOF", "%"),
+    Key("max_force_spread_percent", NONNEG, "largest spread of the sources' forces",
+        "%"),
+    Key("max_birge_ratio", POS, "largest Birge ratio of the disagreement test (1: the "
+        "sources agree within their uncertainty)"),
+    Key("min_sources", Int(), "fewest damping sources of any DOF (one source: spread not "
+        "measured)"),
     Key("max_rmse", POS, "largest fit RMSE of any source and direction", LOAD),
     Key("operating_range", DofMap(Vec(2, "low, high", ordered=True)), "speeds per DOF the "
         "fits must cover", "m/s or rad/s"),
-    Key("positive_definite", Bool(), "the merged added mass must be positive definite",
+    Key("positive_definite", Bool(), "M_RB + M_A must be positive definite (M_A alone may "
+        "be semi-definite): the exporters' rule",
         shown="false"),
 ), "quality gates: a failed one makes the build exit 3")
+
+
+def _link(doc, raw, out, keys):
+    if raw.get("link_at") is not None and raw.get("link_origin") is not None:
+        raise doc.error(f"{label(keys)} gives both link_at and link_origin", *keys,
+                        "link_origin", hint="give one: `link_at: cg | reference` or "
+                                            "`link_origin: [x, y, z]`")
+
+
+EXPORT = Section("exports[] (with options)", (
+    Key("kind", Choice(EXPORTS), "export kind", required=True),
+    Key("file", Str("file name"), "file written in the outdir", shown="NAME + the kind's"),
+    Key("gz_version", Choice(("fortress", "garden", "harmonic")), "gz-sim release targeted",
+        shown="harmonic"),
+    Key("added_mass", Choice(("fluid", "legacy")), "gz-sim: <fluid_added_mass> (DART) or "
+        "the plugin's <xDotU> terms", shown="fluid where the target has it"),
+    Key("link_at", Choice(("cg", "reference")), "link origin at the CG or the reference "
+        "point", shown="gz-sim: reference; uuv: cg"),
+    Key("link_origin", XYZ, "link origin relative to the reference point", "m"),
+    Key("link_name", Str(), "name of the link", shown="base_link"),
+    Key("model_name", Str(), "name of the model / robot", shown="the vehicle's"),
+    Key("namespace", Str(), "gz-sim plugin namespace; uuv: the link is NAMESPACE/LINK"),
+    Key("neutrally_buoyant", Bool(), "without a volume, take mass / rho instead of refusing",
+        shown="false"),
+    Key("dimensions", Vec(3, "length, width, height", POS), "uuv: the <box>", "m",
+        shown="rigid_body.dimensions"),
+    Key("drop_quadratic_cross", Bool(), "uuv: drop off-diagonal D_Q instead of refusing",
+        shown="false"),
+), "an export with its options", _link, "export",
+    {"auvmodel rigid-body --volume V --cb X Y Z": "`rigid_body: {volume: V, cb: [X, Y, Z]}`",
+     "--legacy-added-mass": "`added_mass: legacy`", "--link-origin X Y Z":
+     "`link_origin: [X, Y, Z]`", "--neutrally-buoyant": "`neutrally_buoyant: true`",
+     "--drop-quadratic-cross": "`drop_quadratic_cross: true`",
+     "--gz-version harmonic": "`gz_version: harmonic`"})
+
+
+@dataclass(frozen=True)
+class ExportItem(Type):
+    """An export: its kind's name, or a mapping with the kind and its options."""
+    text = "kind | {kind: KIND, option: value}"
+
+    def check(self, doc, value, keys):
+        if isinstance(value, dict):
+            return EXPORT.check(doc, value, keys)
+        return Choice(EXPORTS).check(doc, value, keys)
+
+
+COUPLING = Section("damping_matrix[]", (
+    Key("force", Dof(), "DOF of the force or moment (row)", required=True),
+    Key("velocity", Dof(), "DOF of the velocity (column); not the force's own", required=True),
+    Key("linear", Num(), "D_L(force, velocity), positive-D convention (the SNAME derivative's "
+        "negative)", "N s/m .. N m s/rad"),
+    Key("quadratic", Num(), "D_Q(force, velocity), multiplying |v| v of that velocity",
+        "N s^2/m^2 .. N m s^2/rad^2"),
+    Key("reason", Str(), "where the number comes from (recorded)"),
+), "one coupling damping term", command="build")
 
 
 def _root(doc, raw, out, keys):
@@ -232,14 +347,22 @@ ROOT = Section("manifest", (
         "as the mean matrix"),
     Key("damping", Sources((DAMPING_FILE, DAMPING_POOL)), "damping sources, merged per DOF"),
     Key("overrides", OVERRIDES, "explicit nominals with their reason"),
+    Key("actuators", ACTUATORS, "the thrusters (layout file) and their gates"),
     Key("compensator", COMPENSATOR, "one DOF's nonlinear compensator"),
-    Key("exports", ListOf(Choice(EXPORTS)), "simulator files to write"),
+    Key("damping_matrix", ListOf(COUPLING), "coupling (off-diagonal) damping terms"),
+    Key("merge", MERGE, "merge method per DOF and the disagreement test's floor"),
+    Key("uncertainty", UNCERTAINTY, "an uncertainty study shown in the report",
+        shown="none"),
+    Key("exports", ListOf(ExportItem()), "simulator files to write (only when every gate "
+        "passes, unless build --force-exports)"),
     Key("gates", GATES, "quality gates"),
     Key("plots", Bool(), "write the damping plot", default=True),
 ), "a vehicle manifest", _root)
 
 SECTIONS = (ROOT, FLUID, REFERENCE, RIGID_BODY, AM_FILE, AM_MESH, AM_PRIMITIVES,
-            DAMPING_FILE, DAMPING_POOL, OVERRIDES, OVERRIDE, COMPENSATOR, GATES)
+            DAMPING_FILE, DAMPING_POOL, OVERRIDES, OVERRIDE, COMPENSATOR, COUPLING, EXPORT,
+            GATES, RB_TOLERANCES, MERGE, UNCERTAINTY)
+SECTIONS += (ACTUATORS,)                                          # thrusters
 
 
 def validate(doc: Located) -> dict:
@@ -263,6 +386,7 @@ def section_at(data: dict, keys: tuple) -> Section:
             here = here.kind_of(value) or here.kinds[0]
         elif isinstance(here, (DofMap, ListOf)):
             here, value = here.item, value.get(k) if isinstance(value, dict) else None
+            here = EXPORT if isinstance(here, ExportItem) else here
         else:
             break
         if isinstance(here, Section):

@@ -20,6 +20,9 @@ record                       spec path                             written by (o
 ``AddedMassBlock``           ``added_mass``                        derived: the mean matrix
 ``RigidBodyBlock``           ``rigid_body``                        rigid-body
 ``CompensatorBlock``         ``compensator.<dof>``                 compensate
+``DampingMatrixSource``      ``damping_matrix.sources.<name>``     cfd steady, import, build
+``DampingMatrixBlock``       ``damping_matrix``                    derived: the coupling mean
+``ActuatorsBlock``           ``actuators``                         thrusters, build
 ``InputRecord``              ``…inputs[i]`` of any source          the source's owner
 ===========================  ====================================  =========================
 """
@@ -316,5 +319,124 @@ class CompensatorBlock(Block):
                 "speed_range": _vector(w / "range", d.get("range"), 2)}
 
 
+def _off_diagonal(w: Where, v) -> tuple[tuple[float, ...], ...] | None:
+    m = _matrix(w, v, 6, optional=True)
+    if m is not None and any(m[i][i] != 0 for i in range(6)):
+        raise w.error("has a non-zero diagonal entry",
+                      hint="a DOF's own damping belongs to damping.<dof> (its sources and "
+                           "merge); damping_matrix holds only the coupling terms")
+    return m
+
+
+@dataclass(frozen=True, eq=False)
+class DampingMatrixSource(Block):
+    """Off-diagonal damping of one source: D_L(i, j) and D_Q(i, j) (multiplying |ν_j|ν_j),
+    positive-D convention, i ≠ j; ``entries`` (1-based pairs) are the terms it informs."""
+    owner: str = ""
+    kind: str | None = None
+    linear: tuple[tuple[float, ...], ...] | None = None
+    quadratic: tuple[tuple[float, ...], ...] | None = None
+    inputs: tuple[InputRecord, ...] = ()
+    SECTION: ClassVar[str] = "damping_matrix.sources"
+
+    @classmethod
+    def _typed(cls, d, w):
+        lin = _off_diagonal(w / "linear", d.get("linear"))
+        quad = _off_diagonal(w / "quadratic", d.get("quadratic"))
+        if lin is None and quad is None:
+            raise w.error("needs a 'linear' or a 'quadratic' 6x6 matrix")
+        return {"owner": _owner(w, d), "kind": d.get("kind"), "linear": lin,
+                "quadratic": quad, "inputs": _inputs(d, w)}
+
+
+@dataclass(frozen=True, eq=False)
+class DampingMatrixBlock(Block):
+    """The coupling damping: the merged off-diagonal matrices (derived) and their sources."""
+    linear: tuple[tuple[float, ...], ...] | None = None
+    quadratic: tuple[tuple[float, ...], ...] | None = None
+    sources: Mapping[str, DampingMatrixSource] = field(default_factory=dict)
+    SECTION: ClassVar[str] = "damping_matrix"
+
+    @classmethod
+    def _typed(cls, d, w):
+        srcs = _mapping(w / "sources", d.get("sources") or {})
+        return {"linear": _off_diagonal(w / "linear", d.get("linear")),
+                "quadratic": _off_diagonal(w / "quadratic", d.get("quadratic")),
+                "sources": MappingProxyType({n: DampingMatrixSource.from_block(
+                    s, w / "sources" / n) for n, s in srcs.items()})}
+
+
 __all__ = ["Where", "Block", "InputRecord", "DampingSource", "DampingEntry", "AddedMassSource",
-           "AddedMassExperiment", "AddedMassBlock", "RigidBodyBlock", "CompensatorBlock"]
+           "AddedMassExperiment", "AddedMassBlock", "RigidBodyBlock", "CompensatorBlock",
+           "DampingMatrixSource", "DampingMatrixBlock"]
+
+
+# --- actuators (thrusters) ----------------------------------------------------------------
+
+_CURVE_NUMBERS = {"quadratic": ("k_forward", "k_reverse"),
+                  "gz": ("thrust_coefficient", "propeller_diameter", "fluid_density")}
+FINS_REFUSED = ("control surfaces (fins) are not modelled: their force needs the speed "
+                "through the water and a lift slope")
+
+
+def _thrust_curve(w: Where, c) -> None:
+    c = _mapping(w, c)
+    kind = c.get("kind")
+    if kind == "table":
+        _number(w / "dead_band", c.get("dead_band"), optional=True, nonnegative=True)
+        for side in ("forward", "reverse"):
+            pts = c.get(side)
+            if pts is None and side == "reverse":
+                continue
+            sw = w / side
+            pts = _mapping(sw, pts)
+            cmd, thr = pts.get("commands"), pts.get("thrust")
+            if not isinstance(cmd, list) or not isinstance(thr, list) or len(cmd) != len(thr) \
+                    or len(cmd) < 2:
+                raise sw.error("needs 'commands' and 'thrust' lists of the same length (≥ 2)")
+            for i, (a, b) in enumerate(zip(cmd, thr)):
+                _number(sw / "commands" / i, a, nonnegative=True)
+                _number(sw / "thrust" / i, b, nonnegative=True)
+    elif kind in _CURVE_NUMBERS:
+        for k in _CURVE_NUMBERS[kind]:
+            _number(w / k, c.get(k), nonnegative=True)
+    else:
+        raise (w / "kind").error(f"unknown thrust curve kind {kind!r}",
+                                 hint="table, quadratic or gz")
+
+
+@dataclass(frozen=True, eq=False)
+class ActuatorsBlock(Block):
+    """The thrusters: position [m] (Fossen axes about the reference point), unit direction,
+    thrust curve, command and thrust limits, time constant; T and what it controls."""
+    owner: str = ""
+    names: tuple[str, ...] = ()
+    SECTION: ClassVar[str] = "actuators"
+
+    @classmethod
+    def _typed(cls, d, w):
+        if d.get("fins") is not None:
+            raise (w / "fins").error(FINS_REFUSED, hint="remove the fins from the block")
+        thrusters = _mapping(w / "thrusters", d.get("thrusters"))
+        if not thrusters:
+            raise (w / "thrusters").error("has no thruster")
+        for name, t in thrusters.items():
+            tw = w / "thrusters" / name
+            t = _mapping(tw, t)
+            _vector(tw / "position", t.get("position"), 3)
+            direction = _vector(tw / "direction", t.get("direction"), 3)
+            if abs(math.sqrt(sum(x * x for x in direction)) - 1.0) > 1e-9:
+                raise (tw / "direction").error("must be a unit vector")
+            lo, hi = _vector(tw / "command_limits", t.get("command_limits"), 2)
+            if not lo < hi:
+                raise (tw / "command_limits").error("must be [low, high] with low < high")
+            f_lo, f_hi = _vector(tw / "thrust_limits", t.get("thrust_limits"), 2)
+            if not f_lo <= 0.0 <= f_hi or f_lo == f_hi:
+                raise (tw / "thrust_limits").error("must be [low <= 0, high >= 0] [N]")
+            _number(tw / "time_constant", t.get("time_constant"), optional=True,
+                    nonnegative=True)
+            _thrust_curve(tw / "curve", t.get("curve"))
+        return {"owner": _owner(w, d), "names": tuple(thrusters)}
+
+
+__all__ += ["ActuatorsBlock"]

@@ -15,9 +15,11 @@ from typing import Mapping
 from auvmodel.parsers.errors import SpecError
 from auvmodel.parsers.records import DOFS
 
+from auvmodel.pipeline.core.blocks import ActuatorsBlock               # thrusters
 from auvmodel.pipeline.core.blocks import (AddedMassExperiment, AddedMassSource, Block,
-                                           CompensatorBlock, DampingSource, RigidBodyBlock,
-                                           Where, empty_damping_entry)
+                                           CompensatorBlock, DampingMatrixSource,
+                                           DampingSource, RigidBodyBlock, Where,
+                                           empty_damping_entry)
 
 
 class OwnershipError(SpecError):
@@ -32,6 +34,8 @@ SECTIONS: dict[str, tuple[type[Block], tuple[str, ...], str]] = {
     "added_mass.experiments": (AddedMassExperiment, ("added_mass", "experiments"), "source"),
     "compensator": (CompensatorBlock, ("compensator",), "DOF"),
     "rigid_body": (RigidBodyBlock, (), ""),
+    "damping_matrix": (DampingMatrixSource, ("damping_matrix", "sources"), "source"),
+    "actuators": (ActuatorsBlock, (), ""),
 }
 # the option a command offers for choosing another name, for the error's hint
 RENAME_HINT = {"source": "give this one another name with --source",

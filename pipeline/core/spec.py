@@ -23,8 +23,9 @@ from auvmodel.parsers.records import DOFS
 from auvmodel.parsers.yamlfile import Located, load as load_located
 
 from auvmodel.pipeline.core.blocks import (AddedMassBlock, CompensatorBlock, DampingEntry,
-                                           RigidBodyBlock, Where)
+                                           DampingMatrixBlock, RigidBodyBlock, Where)
 from auvmodel.pipeline.core.ownership import put_block
+from auvmodel.pipeline.core.blocks import ActuatorsBlock
 
 
 SCHEMA_VERSION = 1
@@ -182,6 +183,10 @@ def _validated(doc: Located) -> dict:
         AddedMassBlock.from_block(data["added_mass"], Where(doc, ("added_mass",)))
     if data.get("rigid_body") is not None:
         RigidBodyBlock.from_block(data["rigid_body"], Where(doc, ("rigid_body",)))
+    if data.get("damping_matrix") is not None:
+        DampingMatrixBlock.from_block(data["damping_matrix"], Where(doc, ("damping_matrix",)))
+    if data.get("actuators") is not None:                       # thrusters
+        ActuatorsBlock.from_block(data["actuators"], Where(doc, ("actuators",)))
     if data.get("compensator") is not None:
         comp = data["compensator"]
         if not isinstance(comp, dict):
@@ -192,7 +197,21 @@ def _validated(doc: Located) -> dict:
                 raise doc.error(f"unknown DOF '{dof}' under compensator", "compensator", dof,
                                 hint=f"use one of {', '.join(DOFS)}", cls=SpecError)
             CompensatorBlock.from_block(block, Where(doc, ("compensator", dof)))
+    _migrate_margins(data)
     return data
+
+
+def _migrate_margins(data: dict) -> None:
+    """Specs written before the merge named its statistics: a margin's ``ci95`` was the
+    union of the sources' 95 % intervals (a published fit counting with its value), not a
+    95 % interval of anything; it is read under the name of what it was.  ``diff`` and a
+    re-merge see the current layout."""
+    for entry in data["damping"].values():
+        margin = entry.get("margin") if isinstance(entry, dict) else None
+        for term in ("linear", "quadratic"):
+            m = (margin or {}).get(term)
+            if isinstance(m, dict) and "ci95" in m and "nominal_ci95" not in m:
+                m["union_of_source_intervals"] = m.pop("ci95")
 
 
 def _vector3(v) -> bool:

@@ -21,9 +21,11 @@ towards "agree" — or a published fit's RMSE; a stated floor (percent of the fo
 is added in quadrature so that a source without any uncertainty (a published fit) and a
 source whose synthetic fit has none still enter with a finite weight.
 
-The worst speed of the grid is reported; as the grid's tests are not independent (a force
-curve through the origin has two coefficients, so two speeds fix it) the p-value is
-compared with α/2 (Bonferroni over the two).  The outlying source is the one with the
+The test is made at two speeds, the middle and the top of the common range: a force curve
+through the origin has two coefficients, so two speeds fix it.  The worse of the two is
+reported and its p-value compared with α/2 (Bonferroni over the two).  The lowest speeds are
+left out on purpose: there the linear terms alone decide, forces are a fraction of a newton,
+and a relative floor would turn any two linear terms into a "disagreement".  The outlying source is the one with the
 largest leave-one-out standardised residual z_i = (F_i − F̄₋ᵢ)/√(σ_i² + 1/Σ_{j≠i} w_j);
 with two sources which one is off cannot be told, and none is named.
 """
@@ -113,7 +115,7 @@ def cochran(f: np.ndarray, sigma: np.ndarray, axis: int = 0):
 
 
 def disagreement(sources, floor_percent: float = DEFAULT_FLOOR_PERCENT,
-                 alpha: float = DEFAULT_ALPHA, n_grid: int = 20) -> Disagreement:
+                 alpha: float = DEFAULT_ALPHA) -> Disagreement:
     """Cochran's Q / Birge ratio of the sources' forces over their common speed range.
 
     Parameters
@@ -124,9 +126,7 @@ def disagreement(sources, floor_percent: float = DEFAULT_FLOOR_PERCENT,
     floor_percent : float
         Least 95 % uncertainty of a predicted force [%] (see the module docstring).
     alpha : float
-        Significance level; the worst speed's p-value is compared with α/2.
-    n_grid : int
-        Speeds in (0, v_max] of the common range.
+        Significance level; the worse speed's p-value is compared with α/2.
     """
     name = "Cochran's Q on predicted forces (Birge ratio, I^2)"
     k = len(sources)
@@ -136,8 +136,7 @@ def disagreement(sources, floor_percent: float = DEFAULT_FLOOR_PERCENT,
     if rng is None:
         return Disagreement(name, k, None, note="the sources' speed ranges do not overlap: "
                                                 "agreement not tested")
-    lo = max(rng[0], rng[1] / n_grid)
-    v = np.linspace(lo, rng[1], n_grid)
+    v = np.array([0.5 * (max(rng[0], 0.0) + rng[1]), rng[1]])
     fs = np.array([force_sigma(s, v, floor_percent) for s in sources])    # (k, 2, n)
     f, sig = fs[:, 0], fs[:, 1]
     q, _, _ = cochran(f, sig)

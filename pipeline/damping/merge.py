@@ -167,7 +167,7 @@ def _nominal(part: list[SourceSummary], k: int, term: str, method: str):
         if missing:
             raise ConventionError(
                 f"{term}: inverse-variance weights need a standard error from every source; "
-                f"{', '.join(missing)} has none (a published fit or a dropped term)",
+                f"none for {', '.join(missing)} (a published fit or a dropped term)",
                 hint="use --method weighted, mean or median for this DOF")
         v = np.maximum(np.array(se) ** 2, 1e-300)
         w = 1.0 / v
@@ -187,8 +187,8 @@ def _nominal(part: list[SourceSummary], k: int, term: str, method: str):
         w = w / w.sum()
     nom = float(np.dot(w, vals))
     if missing:
-        return nom, None, ("not computed: " + ", ".join(missing) + " has no interval from "
-                           "data (a published fit or a dropped term)")
+        return nom, None, ("not computed: no interval from data for " + ", ".join(missing)
+                           + " (a published fit or a dropped term)")
     h = Z95 * float(np.sqrt(np.dot(w ** 2, np.array(se) ** 2)))
     return nom, (nom - h, nom + h), ("95 % interval of the mean from the sources' standard "
                                      "errors (valid only if they agree: see disagreement)")

@@ -60,6 +60,16 @@ def damping_report(spec: dict, dofs: list[str] | None = None) -> str:
                            f"{margin['force_spread_percent']:.3g} % of nominal")
             for note in margin.get("rho_scaling") or []:
                 out.append(f"    {note}")
+            if margin.get("spread", "").startswith("one source"):
+                out.append(f"    {margin['spread']}")
+            for term in ("linear", "quadratic"):
+                ci = (margin.get(term) or {}).get("nominal_ci95")
+                if ci:
+                    out.append(f"    {term:9s} 95 % interval of the nominal [{ci[0]:.4g}, "
+                               f"{ci[1]:.4g}] ({margin[term]['nominal_ci95_is']})")
+            dis = margin.get("disagreement") or {}
+            if dis.get("flagged") is not None:
+                out.append(f"    {'DISAGREE' if dis['flagged'] else 'agree'}: {dis['note']}")
     return "\n".join(out) + "\n"
 
 

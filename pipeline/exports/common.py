@@ -5,17 +5,25 @@ Common to every export (conversions are stated in each module):
 
 * Source: the spec's Fossen body axes (x forward, y starboard, z down) at
   ``frame.reference_point``; M_A positive; damping positive D entries with
-  τ = −(D_L + D_Q|ν|)ν, one ``damping.<dof>.nominal`` pair per DOF (the *symmetric* nominal;
-  a DOF missing from the spec is written as 0 and reported).  An optional
-  ``damping_matrix: {linear: 6×6, quadratic: 6×6}`` (same convention, quadratic entry (i, j)
-  multiplying |ν_j|ν_j) replaces the diagonal form when present.
-* Refused (``ExportError``, bad input, exit 1): a non-positive-definite M_A (symmetric part),
-  a non-dissipative damping (D_L + D_Lᵀ or D_Q + D_Qᵀ with a negative eigenvalue).
+  τ = −(D_L ν + D_Q(|ν|∘ν)): the diagonal is one ``damping.<dof>.nominal`` pair per DOF (the
+  *symmetric* nominal; a DOF missing from the spec is written as 0 and reported), the
+  off-diagonal terms come from ``damping_matrix`` (quadratic entry (i, j) multiplying
+  |ν_j|ν_j; ``stages/damping_matrix.py``).
+* Refused (``ExportError``, bad input, exit 1): M_RB + sym(M_A) not positive definite (or,
+  without a rigid body, an indefinite M_A) by ``matrix_checks.mass_check`` — the rule the
+  build gate and the spec's checks use too; a damping law that injects energy *as the
+  consumer applies it* (``damping_law.dissipation``: UUV Simulator drops the off-diagonal
+  D_Q, so its law is checked without them).  An M_A that is only semi-definite (a body of
+  revolution: zero roll added mass) is exported with a warning.
+* Numbers are written as the shortest text that reads back as the value rounded to 12
+  significant digits (``0.171``, not ``0.17099999999999999``); entries below 1e-12 of their
+  matrix's largest are written as 0 (transformation noise).
 * ``DirectionWarning`` when a source's positive- and negative-direction fits differ by more
   than the width of the DOF's margin interval for that coefficient.
-* ``link_origin`` (option, FRD coordinates relative to the reference point): M_A and D_L are
-  moved there with M' = H(r)ᵀ·M·H(r), r = −link_origin (Fossen eq. 7.18); positions (r_g, r_b)
-  are re-expressed relative to it; D_Q is kept (exact only at the reference point, warned).
+* ``link_origin`` (option: ``"reference"``, ``"cg"`` or FRD coordinates relative to the
+  reference point): M_A and D_L are moved there with M' = H(r)ᵀ·M·H(r), r = −link_origin
+  (Fossen eq. 7.18); positions (r_g, r_b) are re-expressed relative to it; D_Q is kept
+  (exact only at the reference point, warned).
 """
 from __future__ import annotations
 
@@ -33,7 +41,8 @@ from auvmodel.parsers.records import DOFS
 
 from auvmodel.pipeline.exports import KINDS as EXPORT_KINDS
 from auvmodel.pipeline.core.atomic import write_atomic
-from auvmodel.pipeline.vehicle.matrix_checks import definiteness, symmetry
+from auvmodel.pipeline.vehicle.damping_law import DampingLaw, dissipation
+from auvmodel.pipeline.vehicle.matrix_checks import mass_check, symmetry
 from auvmodel.pipeline.vehicle.rigid_body import transform_h
 
 ExportKind = Literal["gz-sim", "uuv", "mss-mat", "json"]
@@ -88,6 +97,8 @@ class Model:
     weight: float | None
     buoyancy: float | None
     reference_point: dict
+    dimensions: tuple[float, float, float] | None = None   # length, width, height [m]
+    m_rb_reference: np.ndarray | None = None    # M_RB about the reference point (checks)
 
 
 def _matrix(value, what: str) -> np.ndarray:
@@ -128,10 +139,25 @@ def direction_check(spec: dict, report: ExportReport) -> None:
 
 
 def damping_matrices(spec: dict, report: ExportReport) -> tuple[np.ndarray, np.ndarray]:
-    full = spec.get("damping_matrix")
-    if full:
-        return (_matrix(full.get("linear", np.zeros((6, 6))), "damping_matrix.linear"),
-                _matrix(full.get("quadratic", np.zeros((6, 6))), "damping_matrix.quadratic"))
+    """D_L and D_Q, 6×6: per-DOF nominals on the diagonal, ``damping_matrix`` off it."""
+    diag_l, diag_q = _diagonal_damping(spec, report)
+    cross = spec.get("damping_matrix") or {}
+    out = []
+    for term, diag in (("linear", diag_l), ("quadratic", diag_q)):
+        m = cross.get(term)
+        if m is None:
+            out.append(diag)
+            continue
+        m = _matrix(m, f"damping_matrix.{term}")
+        if np.any(np.diag(m) != 0):
+            raise ExportError(f"damping_matrix.{term} has a non-zero diagonal",
+                              hint="a DOF's own damping is its damping.<dof> nominal; the "
+                                   "matrix holds only coupling terms")
+        out.append(diag + m)
+    return out[0], out[1]
+
+
+def _diagonal_damping(spec: dict, report: ExportReport) -> tuple[np.ndarray, np.ndarray]:
     damping = spec.get("damping") or {}
     lin, quad, missing = np.zeros(6), np.zeros(6), []
     for i, dof in enumerate(DOFS):
@@ -146,37 +172,78 @@ def damping_matrices(spec: dict, report: ExportReport) -> tuple[np.ndarray, np.n
     return np.diag(lin), np.diag(quad)
 
 
-def check_dissipative(d_lin: np.ndarray, d_quad: np.ndarray) -> None:
-    for what, d in (("linear", d_lin), ("quadratic", d_quad)):
-        eig = np.linalg.eigvalsh(0.5 * (d + d.T))
-        scale = max(1.0, float(np.max(np.abs(d))))
-        if eig[0] < -1e-9 * scale:
-            bad = [DOFS[i] for i in range(6) if d[i, i] < 0]
-            raise ExportError(
-                f"{what} damping is not dissipative (smallest eigenvalue of its symmetric part "
-                f"{eig[0]:.4g}" + (f"; negative diagonal for {', '.join(bad)}" if bad else "")
-                + ")", hint="fix the damping fits in the spec; an export would inject energy")
-
-
-def check_positive_definite(m_a: np.ndarray) -> None:
-    d = definiteness(m_a)
-    if not d.positive_definite:
+def check_dissipative(d_lin: np.ndarray, d_quad: np.ndarray, consumer: str = "auvmodel"
+                      ) -> None:
+    """Refuse a damping law that injects energy as ``consumer`` applies it."""
+    law = DampingLaw(d_lin, d_quad).for_consumer(consumer)
+    d = dissipation(law)
+    if not d.dissipative:
+        bad = [DOFS[i] for i in range(6) if d_lin[i, i] < 0 or d_quad[i, i] < 0]
         raise ExportError(
-            "added_mass.matrix is not positive definite (smallest eigenvalue of its symmetric "
-            f"part {d.eigenvalues[0]:.4g})",
-            hint="a simulator would go unstable or crash on it (gz-sim#3246); correct the "
-                 "added-mass source")
+            f"the damping is not dissipative as {consumer} applies it: {d.message}"
+            + (f"; negative diagonal for {', '.join(bad)}" if bad else ""),
+            hint="fix the damping fits or the damping_matrix coupling in the spec; an export "
+                 "would inject energy")
 
 
-def model_of(spec: dict, report: ExportReport, link_origin=None) -> Model:
+def check_positive_definite(m_a: np.ndarray, m_rb: np.ndarray | None = None,
+                            report: ExportReport | None = None) -> None:
+    """The one rule (``matrix_checks.mass_check``): refuse when M_RB + sym(M_A) is not
+    positive definite, warn when M_A alone is only semi-definite."""
+    c = mass_check(m_a, m_rb)
+    if c.refused:
+        raise ExportError(
+            "added_mass.matrix is not positive definite (" + c.message + ")",
+            hint="a simulator would go unstable or crash on it (gz-sim#3246, DART needs "
+                 "M_RB + M_A positive definite); correct the added-mass source")
+    if c.semi_definite and report is not None:
+        report.warn("added mass is only positive semi-definite (" + c.message + "): "
+                    "exported, as DART needs only M_RB + M_A positive definite")
+
+
+def clean(m: np.ndarray | None) -> np.ndarray | None:
+    """Entries below 1e-12 of the matrix's largest set to 0 (transformation noise)."""
+    if m is None:
+        return None
+    m = np.asarray(m, float)
+    scale = float(np.max(np.abs(m))) if m.size else 0.0
+    return np.where(np.abs(m) <= 1e-12 * scale, 0.0, m) + 0.0
+
+
+def _clean_vec(r: np.ndarray | None) -> np.ndarray | None:
+    # a position differing from zero by less than a picometre is subtraction noise
+    return None if r is None else np.where(np.abs(r) < 1e-12, 0.0, r) + 0.0
+
+
+def resolve_link_origin(link_origin, r_g) -> np.ndarray:
+    """``"reference"`` (or None), ``"cg"`` or three FRD coordinates [m] → the point."""
+    if link_origin is None or (isinstance(link_origin, str) and link_origin == "reference"):
+        return np.zeros(3)
+    if isinstance(link_origin, str):
+        if link_origin != "cg":
+            raise ExportError(f"link origin '{link_origin}': give 'reference', 'cg' or "
+                              "X Y Z [m]")
+        if r_g is None:
+            raise ExportError("link origin at the CG asked for, but the spec has no r_g",
+                              hint="write the rigid body (auvmodel rigid-body) or give "
+                                   "--link-origin X Y Z")
+        return np.asarray(r_g, float).reshape(3)
+    return np.asarray(link_origin, float).reshape(3)
+
+
+def model_of(spec: dict, report: ExportReport, link_origin=None,
+             consumer: str = "auvmodel") -> Model:
     """The checked, moved numbers; raises ExportError on bad input."""
     direction_check(spec, report)
     d_lin, d_quad = damping_matrices(spec, report)
-    check_dissipative(d_lin, d_quad)
+    check_dissipative(d_lin, d_quad, consumer)
     am = spec.get("added_mass") or {}
     m_a = None if am.get("matrix") is None else _matrix(am["matrix"], "added_mass.matrix")
+    rb0 = spec.get("rigid_body") or {}
+    m_rb0 = None if rb0.get("mass_matrix") is None else _matrix(rb0["mass_matrix"],
+                                                                "rigid_body.mass_matrix")
     if m_a is not None:
-        check_positive_definite(m_a)
+        check_positive_definite(m_a, m_rb0, report)
         sym = symmetry(m_a)
         if sym.flagged:
             report.notes.append(
@@ -191,7 +258,7 @@ def model_of(spec: dict, report: ExportReport, link_origin=None) -> Model:
                                                                "rigid_body.mass_matrix")
     inertia = rb.get("inertia_about_cg")
     inertia = None if inertia is None else np.asarray(inertia, float).reshape(3, 3)
-    p = np.zeros(3) if link_origin is None else np.asarray(link_origin, float).reshape(3)
+    p = resolve_link_origin(link_origin, r_g)
     report.link_origin = p.tolist()
     if np.any(p != 0):
         h = transform_h(-p)
@@ -207,13 +274,16 @@ def model_of(spec: dict, report: ExportReport, link_origin=None) -> Model:
                         "at the spec's reference point)")
     return Model(
         name=str(spec.get("vehicle") or "vehicle"), rho=float(fluid.get("rho") or 1025.0),
-        g=float(fluid.get("g") or 9.81), d_lin=d_lin, d_quad=d_quad, m_a=m_a,
-        mass=None if rb.get("mass") is None else float(rb["mass"]), r_g=r_g, r_b=r_b,
-        inertia_cg=inertia, m_rb=m_rb,
+        g=float(fluid.get("g") or 9.81), d_lin=clean(d_lin), d_quad=clean(d_quad),
+        m_a=clean(m_a), mass=None if rb.get("mass") is None else float(rb["mass"]),
+        r_g=_clean_vec(r_g), r_b=_clean_vec(r_b), inertia_cg=clean(inertia), m_rb=clean(m_rb),
         volume=None if rb.get("volume") is None else float(rb["volume"]),
         weight=None if rb.get("weight") is None else float(rb["weight"]),
         buoyancy=None if rb.get("buoyancy") is None else float(rb["buoyancy"]),
-        reference_point=dict((spec.get("frame") or {}).get("reference_point") or {}))
+        reference_point=dict((spec.get("frame") or {}).get("reference_point") or {}),
+        dimensions=None if rb.get("dimensions") is None else tuple(
+            float(x) for x in rb["dimensions"]),
+        m_rb_reference=m_rb0)
 
 
 def to_flu(m: np.ndarray) -> np.ndarray:
@@ -224,8 +294,36 @@ def vec_flu(r) -> np.ndarray:
     return np.asarray(r, float) * np.array([1.0, -1.0, -1.0]) + 0.0
 
 
+SIGNIFICANT = 12
+
+
+def rounded(x: float) -> float:
+    """``x`` rounded to 12 significant digits (−0 → 0)."""
+    x = float(x)
+    if x == 0 or not np.isfinite(x):
+        return 0.0 if x == 0 else x
+    return float(f"{x:.{SIGNIFICANT}g}") + 0.0
+
+
 def fmt(x: float) -> str:
-    return repr(float(x)) if x != 0 else "0"
+    """The shortest text that reads back as ``rounded(x)`` (Python's repr is shortest
+    round-trip): ``0.171``, ``-13.7``, ``1e-05``; zero as ``0``."""
+    r = rounded(x)
+    if r == 0:
+        return "0"
+    # "-672", not "-672.0": every reader of these files takes an integer text as a double
+    return str(int(r)) if r.is_integer() and abs(r) < 1e15 else repr(r)
+
+
+def rounded_tree(obj):
+    """Every float of a nested list/dict rounded (for YAML and JSON outputs)."""
+    if isinstance(obj, dict):
+        return {k: rounded_tree(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [rounded_tree(v) for v in obj]
+    if isinstance(obj, float):
+        return rounded(obj)
+    return obj
 
 
 def volume_of(m: Model, report: ExportReport) -> float | None:
@@ -266,7 +364,7 @@ def model_document(m: Model) -> dict:
 def export_json(spec: dict, path, *, link_origin=None) -> ExportReport:
     report = ExportReport("json")
     m = model_of(spec, report, link_origin)
-    doc = model_document(m)
+    doc = rounded_tree(model_document(m))
     doc["warnings"], doc["notes"] = report.warnings, report.notes
     write_atomic(path, json.dumps(doc, indent=2) + "\n")
     report.files.append(str(path))

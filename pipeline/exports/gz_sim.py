@@ -14,7 +14,12 @@ Conversions (shared reference simulators.md §3.0–3.1):
   link origin, with ``<disable_added_mass>true`` in the plugin.  What symmetrising dropped is
   reported; above ``max_asymmetry`` (largest antisymmetric entry / largest diagonal entry) the
   export is refused.  ``added_mass="legacy"`` writes ``<xDotU>``-style terms (negative).
-* Link origin = the spec's reference point unless ``link_origin`` is given (see exports.py).
+* Link origin = the spec's reference point unless ``link_origin`` is given (see common.py).
+* Release (``gz_version``, ``gz_targets.py``): SDF version, plugin names, added-mass path;
+  the target and the physics engine it needs are written in the file's header comment.
+* Buoyancy: a ``<collision>`` sphere of volume ∇ centred on r_b (FLU), the only place gz-sim's
+  Buoyancy system reads a volume from; refused when ∇ is unknown and the vehicle is not
+  declared neutrally buoyant.
 * ``<inertial>``: mass, pose = r_g in FLU, inertia tensor about the CG in FLU (SDF's ixy is
   the tensor element).
 """
@@ -27,7 +32,9 @@ from typing import Literal
 import numpy as np
 
 from auvmodel.pipeline.core.atomic import write_atomic
-from auvmodel.pipeline.exports.common import ExportError, ExportReport, fmt, model_of, to_flu, vec_flu
+from auvmodel.pipeline.exports.common import (ExportError, ExportReport, cob_of, fmt, model_of,
+                                              to_flu, vec_flu)
+from auvmodel.pipeline.exports.gz_targets import displaced_volume, sphere_radius, target
 from auvmodel.pipeline.vehicle.matrix_checks import symmetrize
 
 AXES = "xyzkmn"
@@ -35,6 +42,9 @@ VELS = "UVWPQR"
 FLUID_KEYS = ("xx", "xy", "xz", "xp", "xq", "xr", "yy", "yz", "yp", "yq", "yr", "zz", "zp",
               "zq", "zr", "pp", "pq", "pr", "qq", "qr", "rr")
 DEFAULT_MAX_ASYMMETRY = 0.05
+FLUID_NOTE = ("<fluid_added_mass> on the inertial, positive, symmetrised, FLU about the link "
+              "origin; plugin added mass disabled")
+LEGACY_NOTE = "plugin <xDotU>-style terms, Fossen sign (negative), FLU, about the link origin"
 
 
 def _sub(parent, tag, text=None, **attrib):
@@ -61,12 +71,41 @@ def plugin_terms(d_lin_flu: np.ndarray, d_quad_flu: np.ndarray,
 
 
 def export_gz(spec: dict, path, *, link_name: str = "base_link", model_name: str | None = None,
-              added_mass: Literal["fluid", "legacy"] = "fluid",
+              added_mass: Literal["fluid", "legacy"] | None = None,
               max_asymmetry: float = DEFAULT_MAX_ASYMMETRY, link_origin=None,
               disable_coriolis: bool = False, gz_version: str | None = None,
-              namespace: str | None = None) -> ExportReport:
+              namespace: str | None = None, neutrally_buoyant: bool = False) -> ExportReport:
+    """Write the spec as a gz-sim SDF model for one release (``gz_version``).
+
+    Parameters
+    ----------
+    spec : dict
+        The vehicle spec (Fossen axes, positive matrices; see ``exports/common.py``).
+    path : path-like
+        The ``.sdf`` to write (atomically; nothing is written when the export is refused).
+    link_name, model_name, namespace : str
+        Names in the file; ``namespace`` sets the plugin's current topic
+        ``/model/<namespace>/ocean_current``.
+    added_mass : {"fluid", "legacy"}, optional
+        ``<fluid_added_mass>`` (Harmonic, DART) or the plugin's ``<xDotU>`` terms; default
+        fluid where the target has it, else legacy.
+    gz_version : {"fortress", "garden", "harmonic"}, optional
+        The release (``gz_targets.TARGETS``): SDF version, plugin names, added-mass path.
+    link_origin : "reference" | "cg" | (x, y, z), optional
+        Where the link frame sits [m, FRD from the reference point]; default the reference
+        point (gz-sim applies the wrench and DART the spatial inertia at the link origin,
+        with the CG at ``<inertial><pose>``, so any point is exact but for D_Q).
+    neutrally_buoyant : bool
+        Without a volume in the spec, take ∇ = m/ρ instead of refusing.
+    """
+    tgt = target(gz_version)
+    added_mass = added_mass or ("fluid" if tgt.fluid_added_mass else "legacy")
     if added_mass not in ("fluid", "legacy"):
         raise ExportError(f"added_mass must be 'fluid' or 'legacy', not '{added_mass}'")
+    if added_mass == "fluid" and not tgt.fluid_added_mass:
+        raise ExportError(f"<fluid_added_mass> needs SDFormat 1.11 (Harmonic); "
+                          f"{tgt.release} reads {tgt.sdf_version} at most",
+                          hint="use --legacy-added-mass or --gz-version harmonic")
     report = ExportReport("gz-sim")
     m = model_of(spec, report, link_origin)
     m_a_flu = None
@@ -85,8 +124,10 @@ def export_gz(spec: dict, path, *, link_name: str = "base_link", model_name: str
                                 "of the largest diagonal entry")
         m_a_flu = to_flu(sym)
     d_lin, d_quad = to_flu(m.d_lin), to_flu(m.d_quad)
+    volume = displaced_volume(m, report, neutrally_buoyant)
+    cob = cob_of(m, report)
 
-    root = ET.Element("sdf", version="1.11")
+    root = ET.Element("sdf", version=tgt.sdf_version)
     model = _sub(root, "model", name=model_name or m.name)
     link = _sub(model, "link", name=link_name)
     inertial = _sub(link, "inertial")
@@ -107,28 +148,46 @@ def export_gz(spec: dict, path, *, link_name: str = "base_link", model_name: str
         iu = np.triu_indices(6)
         for key, i, j in zip(FLUID_KEYS, *iu):
             _sub(fam, key, fmt(m_a_flu[i, j]))
+    # the Buoyancy system's volume and centre of volume (the sphere stands for the hull)
+    coll = _sub(link, "collision", name="buoyancy_volume")
+    _sub(coll, "pose", " ".join(fmt(v) for v in vec_flu(cob)) + " 0 0 0")
+    _sub(_sub(_sub(coll, "geometry"), "sphere"), "radius", fmt(sphere_radius(volume)))
+    # bitmask 0: the sphere takes part in no contact, it is only a volume
+    _sub(_sub(_sub(coll, "surface"), "contact"), "collide_bitmask", "0")
 
-    plugin = _sub(model, "plugin", filename="gz-sim-hydrodynamics-system",
-                  name="gz::sim::systems::Hydrodynamics")
+    plugin = _sub(model, "plugin", filename=tgt.hydrodynamics[0], name=tgt.hydrodynamics[1])
     _sub(plugin, "link_name", link_name)
     if namespace:
         _sub(plugin, "namespace", namespace)
     legacy = m_a_flu if added_mass == "legacy" else None
-    if added_mass == "legacy" and m_a_flu is None:
+    if legacy is None:
+        # every diagonal written, zero here: pre-#1784 plugins default xDotU = 5 ...
         legacy = np.zeros((6, 6))
     for name, value in plugin_terms(d_lin, d_quad, legacy):
         _sub(plugin, name, fmt(value))
     _sub(plugin, "disable_added_mass", "true" if added_mass == "fluid" else "false")
     _sub(plugin, "disable_coriolis", "true" if disable_coriolis else "false")
+    if spec.get("actuators"):                 # thrusters: pipeline/exports/thrusters.py
+        from auvmodel.pipeline.exports.thrusters import add_gz_thrusters
+        add_gz_thrusters(model, spec, link_name, m.rho, report)
 
     ET.indent(root)
-    head = ("<?xml version=\"1.0\"?>\n<!-- auvmodel gz-sim export of "
-            f"{m.name}: link frame FLU at the link origin {report.link_origin} (FRD, relative to "
-            f"the spec reference point '{m.reference_point.get('name', '')}'); damping negative "
-            "(Fossen derivatives); fluid_added_mass positive, symmetrised; target gz-sim "
-            f"{gz_version or 'unstated'} -->\n")
-    for n in report.notes:
-        head += f"<!-- {n.replace('--', '-')} -->\n"
+    lines = [
+        f"auvmodel gz-sim export of {m.name}",
+        f"target: {tgt.release}; SDF {tgt.sdf_version} ({tgt.sdformat}); plugin "
+        f"{tgt.hydrodynamics[0]} / {tgt.hydrodynamics[1]}",
+        f"physics engine: {tgt.physics(added_mass)}",
+        "added mass: " + (FLUID_NOTE if added_mass == "fluid" else LEGACY_NOTE),
+        f"link frame FLU at the link origin {report.link_origin} (FRD, relative to the spec "
+        f"reference point '{m.reference_point.get('name', '')}'); damping negative (Fossen "
+        "derivatives), every diagonal term written",
+        f"buoyancy: the collision 'buoyancy_volume' is a sphere of volume {fmt(volume)} m^3 "
+        "centred on the centre of buoyancy, only for the Buoyancy system (it reads volume and "
+        "centre of volume from collisions); the world needs <plugin filename=\""
+        f"{tgt.buoyancy[0]}\" name=\"{tgt.buoyancy[1]}\"><uniform_fluid_density>"
+        f"{fmt(m.rho)}</uniform_fluid_density></plugin>"]
+    head = "<?xml version=\"1.0\"?>\n" + "".join(
+        f"<!-- {x.replace('--', '-')} -->\n" for x in lines + report.notes)
     write_atomic(path, head + ET.tostring(root, encoding="unicode") + "\n")
     report.files.append(str(Path(path)))
     return report

@@ -192,10 +192,12 @@ def _leg_metrics(run_t, e, s, leg, k, wp, vc, delta, u_r, opts) -> dict:
 
 
 def _fly(name: str, v: Vehicle, wp: np.ndarray, vc: np.ndarray, opts: MissionOptions,
-         start) -> VehicleRun:
+         start, chain=None) -> VehicleRun:
     plant = Planar.of(v)
     x_thrust = float(np.clip(opts.surge_thrust, -opts.surge_limit, opts.surge_limit))
-    u_ss = float(steady_speed(plant.linear[0], plant.quadratic[0], x_thrust)) \
+    x_steady = x_thrust if chain is None else float(      # what the thrusters make of it
+        chain.wrench(chain.desired_commands(np.r_[x_thrust, np.zeros(5)]))[0])
+    u_ss = float(steady_speed(plant.linear[0], plant.quadratic[0], x_steady)) \
         if plant.linear[0] > 0 or plant.quadratic[0] > 0 else float("inf")
     first = math.atan2(wp[1][1] - wp[0][1], wp[1][0] - wp[0][0])
     s = np.array([wp[0][0], wp[0][1], first, 0.0, 0.0, 0.0] if start is None
@@ -205,6 +207,7 @@ def _fly(name: str, v: Vehicle, wp: np.ndarray, vc: np.ndarray, opts: MissionOpt
     ts, states, taus, legs, es, ss = [], [], [], [], [], []
     completed, t_done = False, None
     r2 = opts.acceptance_radius ** 2
+    lag = None if chain is None else np.zeros(len(chain.thrusters.names))   # commands
     for i in range(n_max + 1):
         t = i * dt
         # guidance: switch legs while the next waypoint is reached or passed
@@ -226,14 +229,17 @@ def _fly(name: str, v: Vehicle, wp: np.ndarray, vc: np.ndarray, opts: MissionOpt
         err = _wrap(s[2] - psi_d)
         n_raw = -opts.kp * err - opts.kd * s[5] - opts.ki * integral
         n_cmd = min(max(n_raw, -opts.yaw_limit), opts.yaw_limit)
-        ts.append(t), states.append(s.copy()), taus.append((x_thrust, n_cmd))
+        tau3 = np.array([x_thrust, 0.0, n_cmd])
+        if chain is not None:           # through the thrusters (simulation/actuated.py)
+            tau6, lag = chain.step(np.array([x_thrust, 0, 0, 0, 0, n_cmd], float), lag, dt)
+            tau3 = tau6[list(PLANAR)]
+        ts.append(t), states.append(s.copy()), taus.append((tau3[0], tau3[2]))
         legs.append(leg), es.append(e), ss.append(along)
         if completed or i == n_max:
             break
         if n_cmd == n_raw:
             integral += err * dt
-        energy += abs(x_thrust * s[3] + n_cmd * s[5]) * dt
-        tau3 = np.array([x_thrust, 0.0, n_cmd])
+        energy += abs(tau3[0] * s[3] + tau3[1] * s[4] + tau3[2] * s[5]) * dt
         k1 = _rhs(plant, s, tau3, vc)
         k2 = _rhs(plant, s + 0.5 * dt * k1, tau3, vc)
         k3 = _rhs(plant, s + 0.5 * dt * k2, tau3, vc)
@@ -303,12 +309,15 @@ class MissionResult:
 
 def run_mission(vehicles: dict[str, Vehicle], waypoints_path: str | Path, *,
                 current: tuple[float, float] = (0.0, 0.0),
-                options: MissionOptions | None = None, start=None) -> MissionResult:
+                options: MissionOptions | None = None, start=None,
+                actuators: dict | None = None) -> MissionResult:
     """Fly every vehicle through the waypoints of ``waypoints_path`` with the same law.
 
     ``current`` is (V_x, V_y) in NED [m/s]; ``start`` is the initial
     [x, y, ψ, u_r, v_r, r] (default: at rest on the first waypoint, heading down the
-    first leg)."""
+    first leg).  ``actuators`` maps a vehicle name to its ``ActuatorChain``
+    (:mod:`auvmodel.pipeline.simulation.actuated`): that vehicle's X and N are then
+    allocated to its thrusters, saturated and lagged each step."""
     if not vehicles:
         raise MissionError("no vehicle to fly the mission")
     opts = options or MissionOptions()
@@ -316,7 +325,8 @@ def run_mission(vehicles: dict[str, Vehicle], waypoints_path: str | Path, *,
     vc = np.asarray(current, float).reshape(2)
     if not np.all(np.isfinite(vc)):
         raise MissionError("the current must be finite")
-    runs = {name: _fly(name, v, wp.array, vc, opts, start) for name, v in vehicles.items()}
+    runs = {name: _fly(name, v, wp.array, vc, opts, start, (actuators or {}).get(name))
+            for name, v in vehicles.items()}
     return MissionResult(wp, (float(vc[0]), float(vc[1])), opts, runs)
 
 

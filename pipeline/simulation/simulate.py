@@ -9,7 +9,7 @@ from scipy.integrate import solve_ivp
 
 from auvmodel.parsers.errors import AuvModelError
 
-from auvmodel.pipeline.vehicle.plant import Vehicle, derivatives, linearise
+from auvmodel.pipeline.vehicle.plant import Vehicle, damping_force, derivatives, linearise
 
 Mode = Literal["nonlinear", "compensated", "linear"]
 
@@ -49,7 +49,7 @@ def simulate(v: Vehicle, tau: Callable[[float], np.ndarray] | np.ndarray, durati
         x_ref = np.r_[eta0, about]
         # the linear model predicts deviations from its operating point, where the steady
         # thrust balances the damping D(ν₀)ν₀
-        tau_ref = (v.linear + v.quadratic * np.abs(about)) * about
+        tau_ref = damping_force(v, about)
 
         def rhs(t, x):
             return ss.a @ (x - x_ref) + ss.b @ (tau_f(t) - tau_ref) + _drift(ss, about)

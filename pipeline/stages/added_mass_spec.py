@@ -17,6 +17,7 @@ from auvmodel.parsers.errors import AssumptionWarning, MatrixWarning
 from auvmodel.pipeline.added_mass.sources import OWNER, AddedMassSource, merged_block
 from auvmodel.pipeline.core import spec as specs
 from auvmodel.pipeline.core.ownership import put_block
+from auvmodel.pipeline.vehicle.matrix_checks import mass_check
 
 DERIVED = ("matrix", "diagonal", "units", "convention", "margin", "checks", "comparison",
            "total_mass_matrix", "effective_inertia")
@@ -62,11 +63,17 @@ def update_spec(spec: dict | None, sources: list[AddedMassSource], command: str,
             warnings.warn(f"added-mass source {s.name}: pair {i}-{j} is asymmetric by "
                           f"{c['symmetry']['worst_relative_percent']:.3g} %", MatrixWarning,
                           stacklevel=2)
-        if not c["positive_definite"]:
-            warnings.warn(f"added-mass source {s.name} is not positive definite (smallest "
-                          f"eigenvalue of its symmetric part "
-                          f"{c['eigenvalues_of_symmetric_part'][0]:.4g}); a simulator export "
-                          "of it will be refused", MatrixWarning, stacklevel=2)
+        # the exporters' rule (matrix_checks.mass_check), with the spec's M_RB when known,
+        # so this warning, the build gate and the export can never disagree
+        m_rb = (out.get("rigid_body") or {}).get("mass_matrix")
+        verdict = mass_check(s.matrix, None if m_rb is None else np.array(m_rb, float))
+        if verdict.refused:
+            warnings.warn(f"added-mass source {s.name} alone would be refused by a simulator "
+                          f"export ({verdict.message})", MatrixWarning, stacklevel=2)
+        elif verdict.semi_definite:
+            warnings.warn(f"added-mass source {s.name} is only positive semi-definite "
+                          f"({verdict.message}); exports keep it", MatrixWarning,
+                          stacklevel=2)
     assumed = [f"added-mass source {s.name}: matrix about the file's origin (no --origin-at)"
                for s in sources if s.block["conventions"]["transfer"]["assumed"]]
     specs.record_command(out, command, assumed)

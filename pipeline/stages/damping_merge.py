@@ -7,14 +7,10 @@ from __future__ import annotations
 
 import warnings
 
-from auvmodel.parsers.errors import SpecError
+from auvmodel.parsers.errors import DisagreementWarning, SpecError
 
 from auvmodel.pipeline.damping.heterogeneity import DEFAULT_FLOOR_PERCENT
 from auvmodel.pipeline.damping.merge import METHOD_TEXT, Merged, SourceSummary, merge_sources
-
-class DisagreementWarning(UserWarning):
-    """The damping sources of a DOF disagree beyond their own uncertainty."""
-
 
 SPAN = "span of the sources' point values, each widened by half its direction difference"
 

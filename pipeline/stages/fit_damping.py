@@ -286,14 +286,16 @@ def fit_damping(files: list[str], opts: FitDampingOptions, spec: dict | None, co
 
 
 def merge_spec(spec: dict, dofs: list[str] | None, weights: dict[str, float] | None,
-               command: str) -> dict:
-    """``auvmodel merge``: re-merge the DOFs of a spec, optionally with new weights."""
+               command: str, method: str | None = None,
+               floor_percent: float | None = None) -> dict:
+    """``auvmodel merge``: re-merge the DOFs of a spec, optionally with new weights, another
+    merge method or another floor of the disagreement test (kept by later re-merges)."""
     spec = copy.deepcopy(spec)
     todo = dofs or list(spec["damping"])
     for dof in todo:
         if dof not in spec["damping"]:
             raise FitError(f"the spec has no damping for {dof}")
-        damping_merge.remerge(spec, dof, weights)
+        damping_merge.remerge(spec, dof, weights, method, floor_percent)
     specs.record_command(spec, command, [])
     return spec
 

@@ -20,7 +20,8 @@ PRODUCTS_CONVENTION = ("Fossen: I = [[Ix, -Ixy, -Ixz], [-Ixy, Iy, -Iyz], [-Ixz, 
 def rigid_body_block(mass: float, r_g, moments, products=(0.0, 0.0, 0.0),
                      products_sign: str = "fossen", about: str = "cg",
                      volume: float | None = None, r_b=None, rho: float | None = None,
-                     g: float | None = None) -> dict:
+                     g: float | None = None, dimensions=None,
+                     tolerances: dict | None = None) -> dict:
     """The block: M_RB about the spec's reference point, W and B when ρ, g and ∇ are known."""
     if mass <= 0:
         raise SpecError("the mass must be positive [kg]")
@@ -40,6 +41,18 @@ def rigid_body_block(mass: float, r_g, moments, products=(0.0, 0.0, 0.0),
              "inertia_given_about": about, "products_of_inertia": PRODUCTS_CONVENTION,
              "mass_matrix": mass_matrix(body).tolist(),
              "volume": volume, "r_b": None if r_b is None else list(map(float, r_b))}
+    if dimensions is not None:      # overall length, width, height [m]
+        if len(dimensions) != 3 or any(d <= 0 for d in dimensions):
+            raise SpecError("the dimensions must be three positive lengths L W H [m]")
+        block["dimensions"] = list(map(float, dimensions))
+    if tolerances:                  # intervals the uncertainty study samples (± each)
+        tol = {k: (list(map(float, v)) if isinstance(v, (list, tuple)) else float(v))
+               for k, v in tolerances.items() if v is not None}
+        if any(x < 0 for v in tol.values() for x in (v if isinstance(v, list) else [v])):
+            raise SpecError("rigid-body tolerances must be non-negative (they are ± widths)")
+        block["tolerances"] = {**tol, "units": {"mass_percent": "%", "inertia_percent":
+                                                "% of each principal moment about the CG",
+                                                "cg": "m", "cb": "m"}}
     if g is not None:
         block["weight"] = mass * g
         if volume is not None and rho is not None:

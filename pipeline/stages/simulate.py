@@ -12,6 +12,7 @@ from auvmodel.pipeline.simulation.simulate import simulate, thrust_schedule
 
 NU = ("u", "v", "w", "p", "q", "r")
 ETA = ("x", "y", "z", "phi", "theta", "psi")
+TAU = ("X", "Y", "Z", "K", "M", "N")
 
 
 def thrust_vector(thrust: dict[str, float]) -> np.ndarray:
@@ -27,18 +28,35 @@ def read_schedule(path: str):
     return thrust_schedule(schedule.times, schedule.thrust)
 
 
-def run_simulation(v: Vehicle, thrust, schedule, duration, dt, compare, plot) -> str:
+def run_simulation(v: Vehicle, thrust, schedule, duration, dt, compare, plot,
+                   chain=None) -> str:
+    """CSV of the runs; with ``chain`` (the spec's thrusters, ``stages.thrusters.
+    actuator_chain``) the nonlinear and compensated runs command τ through the allocation,
+    saturation and lags, and the thrusts and the applied τ are columns too."""
     if bool(thrust) == bool(schedule):
         raise AuvModelError("give either --thrust DOF=TAU or --schedule CSV")
     tau = read_schedule(schedule) if schedule else thrust_vector(thrust)
     modes = ["nonlinear"] + (["linear", "compensated"] if compare else [])
-    runs = {m: simulate(v, tau, duration, dt, m) for m in modes}
+    runs, actuated = {}, {}
+    for m in modes:
+        if chain is not None and m != "linear":
+            from auvmodel.pipeline.simulation.actuated import simulate_actuated
+            r = simulate_actuated(v, chain, tau, duration, dt, compensated=(m == "compensated"))
+            runs[m], actuated[m] = (r.t, r.eta, r.nu), r
+        else:
+            runs[m] = simulate(v, tau, duration, dt, m)
     t = runs["nonlinear"][0]
     header, cols = ["t"], [t]
     for m, (_, eta, nu) in runs.items():
         prefix = "" if m == "nonlinear" else f"{m}_"
         header += [prefix + n for n in ETA + NU]
         cols += [eta[:, k] for k in range(6)] + [nu[:, k] for k in range(6)]
+    for m, r in actuated.items():
+        prefix = "" if m == "nonlinear" else f"{m}_"
+        header += [f"{prefix}{n}_applied" for n in TAU] + [
+            f"{prefix}f_{n}" for n in chain.thrusters.names]
+        cols += [r.tau_applied[:, k] for k in range(6)] + [
+            r.thrust[:, k] for k in range(r.thrust.shape[1])]
     data = np.column_stack(cols)
     lines = [",".join(header)] + [",".join(f"{x:.10g}" for x in row) for row in data]
     if plot:

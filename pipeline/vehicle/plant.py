@@ -18,6 +18,7 @@ from auvmodel.parsers.records import DOFS
 
 from auvmodel.pipeline.vehicle.rigid_body import RigidBody, added_coriolis, coriolis, mass_matrix, restoring
 from auvmodel.pipeline.vehicle.kinematics import jacobian
+from auvmodel.pipeline.vehicle.damping_law import DampingLaw
 
 
 def body_from_spec(spec: dict) -> RigidBody:
@@ -41,6 +42,15 @@ class Vehicle:
     damping_intervals: dict = field(default_factory=dict)  # dof → ((lo, hi), (lo, hi))
     assumptions: tuple[str, ...] = ()
     added_mass_interval: tuple[np.ndarray, np.ndarray] | None = None   # M_A low, high
+    # coupling terms of the spec's damping_matrix (off-diagonal; None: no coupling)
+    linear_cross: np.ndarray | None = None
+    quadratic_cross: np.ndarray | None = None
+
+    @property
+    def law(self) -> DampingLaw:
+        """The full damping law: per-DOF diagonals plus the coupling terms."""
+        return DampingLaw.diagonal(self.linear, self.quadratic, self.linear_cross,
+                                   self.quadratic_cross)
 
     @property
     def mass(self) -> np.ndarray:
@@ -88,22 +98,24 @@ def vehicle_from_spec(spec: dict, added_mass_diag: dict[str, float] | None = Non
     if margin.get("interval_low") is not None and margin.get("interval_high") is not None:
         interval = (np.array(margin["interval_low"], float),
                     np.array(margin["interval_high"], float))
+    cross = spec.get("damping_matrix") or {}
+    lin_x, quad_x = (None if cross.get(k) is None else np.array(cross[k], float)
+                     for k in ("linear", "quadratic"))
     return Vehicle(body, ma, lin, quad, weight, buoyancy, comps, intervals, tuple(notes),
-                   interval)
+                   interval, lin_x, quad_x)
 
 
 def damping_force(v: Vehicle, nu, compensated: bool = False) -> np.ndarray:
     """D(ν)ν; compensated DOFs give (D_LA + δ(ν))ν, what the vehicle plus compensator do."""
-    nu = np.asarray(nu, float)
-    return (v.linear + v.quadratic * np.abs(nu)) * nu
+    return v.law.force(nu)
 
 
 def damping_matrix(v: Vehicle, nu) -> np.ndarray:
-    """D(ν) = diag(D_L + D_Q|ν|), 6×6 [N s/m | N m s/rad], the matrix of the spec's damping
-    law τ_damp = −D(ν)ν (diagonal linear + quadratic viscous damping, Fossen 2021 ch. 6);
-    D(ν)ν is :func:`damping_force`."""
-    nu = np.asarray(nu, float)
-    return np.diag(v.linear + v.quadratic * np.abs(nu))
+    """D(ν) = D_L + D_Q diag(|ν|), 6×6 [N s/m | N m s/rad], the matrix of the spec's damping
+    law τ_damp = −D(ν)ν (linear + quadratic viscous damping, Fossen 2021 ch. 6; diagonal
+    from the merged DOFs, off-diagonal from ``damping_matrix``); D(ν)ν is
+    :func:`damping_force`."""
+    return v.law.matrix(nu)
 
 
 def coriolis_matrix(v: Vehicle, nu) -> np.ndarray:
@@ -191,13 +203,17 @@ def linearise(v: Vehicle, nu0=None, eta0=None, damping=None, step: float = 1e-6)
     nu0 = np.zeros(6) if nu0 is None else np.asarray(nu0, float)
     eta0 = np.zeros(6) if eta0 is None else np.asarray(eta0, float)
     dlin = linear_damping(v, nu0) if damping is None else np.asarray(damping, float)
+    # the coupling terms enter through their tangent; the diagonal is ``dlin`` (per DOF)
+    tangent = v.law.tangent(nu0)
+    cross = tangent - np.diag(np.diag(tangent))
     minv = np.linalg.inv(v.mass)
 
     def f(x):
         eta, nu = x[:6], x[6:]
         c = coriolis(v.body, nu) + added_coriolis(v.added_mass, nu)
         g = restoring(eta, v.weight, v.buoyancy, v.body.r_g, v.body.r_b)
-        return np.r_[jacobian(eta) @ nu, minv @ (-c @ nu - dlin * (nu - nu0) - g)]
+        return np.r_[jacobian(eta) @ nu,
+                     minv @ (-c @ nu - dlin * (nu - nu0) - cross @ (nu - nu0) - g)]
 
     x0 = np.r_[eta0, nu0]
     a = np.zeros((12, 12))

@@ -25,15 +25,35 @@ damping:
     nominal: {linear: 0.24062111801242322, quadratic: 25.75403726708074}
     units: {linear: N s/m, quadratic: N s^2/m^2}
     margin:
-      linear: {interval: [0.24062111801242322, 0.24062111801242322], percent: 0.0, ci95: [-0.2241837788983421,
-          0.7054260149231886]}
-      quadratic: {interval: [25.75403726708074, 25.75403726708074], percent: 0.0, ci95: [24.652344003951775,
-          26.855730530209705]}
+      linear:
+        interval: [0.24062111801242322, 0.24062111801242322]
+        interval_is: span of the sources' point values, each widened by half its direction difference
+        percent: null
+        nominal_ci95: [-0.2241837788983421, 0.7054260149231886]
+        nominal_ci95_is: '95 % interval of the mean from the sources'' standard errors (valid only if
+          they agree: see disagreement)'
+        source_ci95: {starccm: [-0.2241837788983421, 0.7054260149231886]}
+      quadratic:
+        interval: [25.75403726708074, 25.75403726708074]
+        interval_is: span of the sources' point values, each widened by half its direction difference
+        percent: null
+        nominal_ci95: [24.652344003951775, 26.855730530209705]
+        nominal_ci95_is: '95 % interval of the mean from the sources'' standard errors (valid only if
+          they agree: see disagreement)'
+        source_ci95: {starccm: [24.652344003951775, 26.855730530209705]}
+      spread: 'one source: spread not measured'
       speed_range: [0.0, 0.5]
-      force_spread_percent: 0.0
+      force_spread_percent: null
       force_band_at_max_speed: {min: 6.558819875776397, nominal: 6.558819875776397, max: 6.558819875776397}
-      method: nominal = weighted mean of the sources' symmetric fits; interval = span of the sources;
-        percent = max |source - nominal| / nominal
+      method_name: weighted
+      method: nominal = weighted mean of the sources' symmetric fits (Yang et al. 2015); interval = span
+        of the sources; percent = max |source - nominal| / nominal
+      disagreement:
+        statistic: Cochran's Q on predicted forces (Birge ratio, I^2)
+        n_sources: 1
+        flagged: null
+        note: 'one source: spread not measured'
+        floor_percent: 5.0
       rho_scaling: []
       n_sources: 1
     weights: {}
@@ -76,18 +96,38 @@ damping:
         options: {column: surge (N)}
         owner: fit-damping
   sway:
-    nominal: {linear: 0.45117763975154407, quadratic: 48.38925465838511}
+    nominal: {linear: 0.45117763975154646, quadratic: 48.389254658385106}
     units: {linear: N s/m, quadratic: N s^2/m^2}
     margin:
-      linear: {interval: [0.45117763975154407, 0.45117763975154407], percent: 0.0, ci95: [-0.754519106665265,
-          1.6568743861683533]}
-      quadratic: {interval: [48.38925465838511, 48.38925465838511], percent: 0.0, ci95: [45.53147929557751,
-          51.247030021192714]}
+      linear:
+        interval: [0.45117763975154646, 0.45117763975154646]
+        interval_is: span of the sources' point values, each widened by half its direction difference
+        percent: null
+        nominal_ci95: [-0.7545191066652531, 1.656874386168346]
+        nominal_ci95_is: '95 % interval of the mean from the sources'' standard errors (valid only if
+          they agree: see disagreement)'
+        source_ci95: {starccm: [-0.7545191066652531, 1.656874386168346]}
+      quadratic:
+        interval: [48.389254658385106, 48.389254658385106]
+        interval_is: span of the sources' point values, each widened by half its direction difference
+        percent: null
+        nominal_ci95: [45.531479295577526, 51.247030021192685]
+        nominal_ci95_is: '95 % interval of the mean from the sources'' standard errors (valid only if
+          they agree: see disagreement)'
+        source_ci95: {starccm: [45.531479295577526, 51.247030021192685]}
+      spread: 'one source: spread not measured'
       speed_range: [0.0, 0.5]
-      force_spread_percent: 0.0
-      force_band_at_max_speed: {min: 12.322902484472051, nominal: 12.322902484472051, max: 12.322902484472051}
-      method: nominal = weighted mean of the sources' symmetric fits; interval = span of the sources;
-        percent = max |source - nominal| / nominal
+      force_spread_percent: null
+      force_band_at_max_speed: {min: 12.32290248447205, nominal: 12.32290248447205, max: 12.32290248447205}
+      method_name: weighted
+      method: nominal = weighted mean of the sources' symmetric fits (Yang et al. 2015); interval = span
+        of the sources; percent = max |source - nominal| / nominal
+      disagreement:
+        statistic: Cochran's Q on predicted forces (Birge ratio, I^2)
+        n_sources: 1
+        flagged: null
+        note: 'one source: spread not measured'
+        floor_percent: 5.0
       rho_scaling: []
       n_sources: 1
     weights: {}
@@ -98,30 +138,30 @@ damping:
         rho: null
         model: both
         symmetric:
-          linear: 0.45117763975154407
-          quadratic: 48.38925465838511
+          linear: 0.45117763975154646
+          quadratic: 48.389254658385106
           half_difference: [0.0, 0.0]
           speed_range: [0.0, 0.5]
-          ci95: {linear: [-0.754519106665265, 1.6568743861683533], quadratic: [45.53147929557751, 51.247030021192714]}
+          ci95: {linear: [-0.7545191066652531, 1.656874386168346], quadratic: [45.531479295577526, 51.247030021192685]}
         directions:
           positive:
             model: both
-            linear: {value: 0.45117763975154407, state: fitted, stderr: 0.3788584726205849, ci95: [-0.754519106665265,
-                1.6568743861683533]}
-            quadratic: {value: 48.38925465838511, state: fitted, stderr: 0.8979807005896477, ci95: [45.53147929557751,
-                51.247030021192714]}
-            rmse: 0.05950373483763257
-            rms: 0.053221758404827534
+            linear: {value: 0.45117763975154646, state: fitted, stderr: 0.3788584726205819, ci95: [-0.7545191066652531,
+                1.656874386168346]}
+            quadratic: {value: 48.389254658385106, state: fitted, stderr: 0.8979807005896406, ci95: [
+                45.531479295577526, 51.247030021192685]}
+            rmse: 0.0595037348376321
+            rms: 0.05322175840482712
             n_points: 5
             n_observations: 6
             p: 2
             speed_range: [0.0, 0.5]
             points:
-            - {speed: 0.1, force: 0.5077, residual: -0.021310310559005563, at: 'fixtures/ciscrea/tables/table7_starccm.csv:2'}
+            - {speed: 0.1, force: 0.5077, residual: -0.021310310559005785, at: 'fixtures/ciscrea/tables/table7_starccm.csv:2'}
             - {speed: 0.2, force: 2.011, residual: -0.014805714285713645, at: 'fixtures/ciscrea/tables/table7_starccm.csv:3'}
-            - {speed: 0.3, force: 4.4531, residual: -0.037286211180123985, at: 'fixtures/ciscrea/tables/table7_starccm.csv:4'}
+            - {speed: 0.3, force: 4.4531, residual: -0.0372862111801231, at: 'fixtures/ciscrea/tables/table7_starccm.csv:4'}
             - {speed: 0.4, force: 8.0222, residual: 0.0994481987577629, at: 'fixtures/ciscrea/tables/table7_starccm.csv:5'}
-            - {speed: 0.5, force: 12.2759, residual: -0.04700248447205091, at: 'fixtures/ciscrea/tables/table7_starccm.csv:6'}
+            - {speed: 0.5, force: 12.2759, residual: -0.04700248447204913, at: 'fixtures/ciscrea/tables/table7_starccm.csv:6'}
         conventions: {velocity: body, force: resisting, axes: FRD, moment_point: null, stated: []}
         inputs:
         - path: fixtures/ciscrea/tables/table7_starccm.csv
@@ -133,14 +173,35 @@ damping:
     nominal: {linear: 0.0, quadratic: 82.44231869254344}
     units: {linear: N s/m, quadratic: N s^2/m^2}
     margin:
-      linear: {interval: [0.0, 0.0], percent: 0.0, ci95: null}
-      quadratic: {interval: [82.44231869254344, 82.44231869254344], percent: 0.0, ci95: [81.30782337521563,
-          83.57681400987124]}
+      linear:
+        interval: [0.0, 0.0]
+        interval_is: span of the sources' point values, each widened by half its direction difference
+        percent: null
+        nominal_ci95: null
+        nominal_ci95_is: 'not computed: starccm has no interval from data (a published fit or a dropped
+          term)'
+        source_ci95: {}
+      quadratic:
+        interval: [82.44231869254344, 82.44231869254344]
+        interval_is: span of the sources' point values, each widened by half its direction difference
+        percent: null
+        nominal_ci95: [81.30782337521563, 83.57681400987124]
+        nominal_ci95_is: '95 % interval of the mean from the sources'' standard errors (valid only if
+          they agree: see disagreement)'
+        source_ci95: {starccm: [81.30782337521563, 83.57681400987124]}
+      spread: 'one source: spread not measured'
       speed_range: [0.0, 0.5]
-      force_spread_percent: 0.0
+      force_spread_percent: null
       force_band_at_max_speed: {min: 20.61057967313586, nominal: 20.61057967313586, max: 20.61057967313586}
-      method: nominal = weighted mean of the sources' symmetric fits; interval = span of the sources;
-        percent = max |source - nominal| / nominal
+      method_name: weighted
+      method: nominal = weighted mean of the sources' symmetric fits (Yang et al. 2015); interval = span
+        of the sources; percent = max |source - nominal| / nominal
+      disagreement:
+        statistic: Cochran's Q on predicted forces (Birge ratio, I^2)
+        n_sources: 1
+        flagged: null
+        note: 'one source: spread not measured'
+        floor_percent: 5.0
       rho_scaling: []
       n_sources: 1
     weights: {}
@@ -159,7 +220,7 @@ damping:
         directions:
           positive:
             model: both
-            linear: {value: 0.0, state: dropped, unconstrained: -0.4527633540372663}
+            linear: {value: 0.0, state: dropped, unconstrained: -0.4527633540372759}
             quadratic: {value: 82.44231869254344, state: fitted, stderr: 0.40861435192934814, ci95: [
                 81.30782337521563, 83.57681400987124]}
             rmse: 0.11435363016257447

@@ -25,13 +25,49 @@ damping:
     nominal: {linear: 5.37945, quadratic: 25.0}
     units: {linear: N s/m, quadratic: N s^2/m^2}
     margin:
-      linear: {interval: [0.0089, 10.75], percent: 99.83455557724304, ci95: null}
-      quadratic: {interval: [21.4, 28.6], percent: 14.400000000000004, ci95: null}
+      linear:
+        interval: [0.0089, 10.75]
+        interval_is: span of the sources' point values, each widened by half its direction difference
+        percent: 99.83455557724304
+        nominal_ci95: null
+        nominal_ci95_is: 'not computed: pool-experiment, cfx-published has no interval from data (a published
+          fit or a dropped term)'
+        source_ci95: {}
+      quadratic:
+        interval: [21.4, 28.6]
+        interval_is: span of the sources' point values, each widened by half its direction difference
+        percent: 14.400000000000004
+        nominal_ci95: null
+        nominal_ci95_is: 'not computed: pool-experiment, cfx-published has no interval from data (a published
+          fit or a dropped term)'
+        source_ci95: {}
+      spread: measured from 2 sources
       speed_range: [0.0, 0.5]
       force_spread_percent: 94.76147758662036
       force_band_at_max_speed: {min: 7.154450000000001, nominal: 8.939725, max: 10.725}
-      method: nominal = weighted mean of the sources' symmetric fits; interval = span of the sources;
-        percent = max |source - nominal| / nominal
+      method_name: weighted
+      method: nominal = weighted mean of the sources' symmetric fits (Yang et al. 2015); interval = span
+        of the sources; percent = max |source - nominal| / nominal
+      disagreement:
+        statistic: Cochran's Q on predicted forces (Birge ratio, I^2)
+        n_sources: 2
+        flagged: true
+        note: the two sources disagree (Birge ratio 36.6, p = 2e-293 at 0.025); with two sources which
+          one is off cannot be told
+        q: 1340.2566359302825
+        degrees_of_freedom: 1
+        p_value: 2.0183291050454447e-293
+        birge_ratio: 36.60951564730517
+        i_squared: 0.9992538742408047
+        worst_speed: 0.025
+        common_speed_range: [0.0, 0.5]
+        forces_at_worst_speed:
+          pool-experiment: {force: 0.282125, sigma: 0.007197198576743401}
+          cfx-published: {force: 0.018097500000000002, sigma: 0.0004616794018346963}
+        outlier: null
+        outlier_z: null
+        birge_ratio_without_outlier: null
+        floor_percent: 5.0
       rho_scaling: []
       n_sources: 2
     weights: {}
