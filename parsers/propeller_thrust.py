@@ -188,4 +188,4 @@ def _sniff(lines: list[str]) -> float:
 
 register_format("propeller-thrust", (".csv", ".tsv"), read_propeller_thrust, _sniff,
                 description="bollard thrust of one propeller: command → forward and reverse "
-                            "thrust along its axis (CSV)", family="thrust-table")
+                            "thrust along its axis (CSV)", family="propeller-thrust")

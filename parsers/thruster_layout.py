@@ -36,7 +36,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from . import schema
-from .errors import ParseError
 from .propeller_thrust import PropellerThrust, read_propeller_thrust
 from .registry import register_format
 from .yamlfile import Located, load

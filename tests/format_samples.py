@@ -65,7 +65,7 @@ SAMPLES.update({
                         " direction: [1, 0, 0], quadratic: [0.001, 0.0007], "
                         "command_limits: [-100, 100]}\n", ".yaml"),
 })
-FAMILIES |= {"thruster-layout"}
+FAMILIES |= {"propeller-thrust", "thruster-layout"}
 
 # simulator model files (import): text samples; the MAT one is binary, made on demand
 SAMPLES.update({

@@ -126,3 +126,14 @@ def test_defaults_groups_and_angles(tmp_path):
     assert a.direction == (1.0, 0.0, 0.0) and a.quadratic == (0.002, 0.001)
     assert b.direction == (0.0, 1.0, 0.0)                 # its own direction replaces d
     assert c.curve == "table" and c.quadratic is None     # its own curve replaces the fit
+
+
+def test_the_readme_layout_example_reads(tmp_path):
+    from conftest import ROOT
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    block = text.split("**Layout file**", 1)[1].split("```yaml\n", 1)[1].split("```", 1)[0]
+    p = tmp_path / "readme.yaml"
+    p.write_text(block.replace("propeller_bollard.csv", str(BOLLARD)))
+    lay = read_thruster_layout(p)
+    assert [t.curve for t in lay.thrusters] == ["table", "table", "quadratic", "gz"]
+    assert all(t.time_constant == 0.15 for t in lay.thrusters)

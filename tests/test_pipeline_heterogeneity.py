@@ -169,5 +169,8 @@ def test_an_old_specs_ci95_is_read_under_the_name_of_what_it_was(tmp_path):
             del m[k]
         m["ci95"] = [1.0, 2.0]
     loaded = specs.loads(specs.dump(spec))
-    m = loaded["damping"]["surge"]["margin"]["quadratic"]
+    assert loaded == specs.loads(specs.dump(loaded))          # the file is read as it is
+    from auvmodel.pipeline.damping.merge import term_statistics
+    m = term_statistics(loaded["damping"]["surge"]["margin"]["quadratic"])
     assert m["union_of_source_intervals"] == [1.0, 2.0] and "ci95" not in m
+    assert m["nominal_ci95"] is None and "before" in m["nominal_ci95_is"]

@@ -59,3 +59,25 @@ def test_sampled_python_control_plants(case):
     assert np.asarray(plants[0].A) == pytest.approx(ss.a, abs=1e-9)
     # every parameter at its low end, then at its high end: two different plants
     assert not np.allclose(plants[1].A, plants[2].A)
+
+
+def test_rigid_body_tolerances_from_the_command_line(tmp_path):
+    from click.testing import CliRunner
+    import yaml
+    from auvmodel.cli.main import cli
+    out = tmp_path / "rb.yaml"
+    res = CliRunner().invoke(cli, ["rigid-body", "--mass", "15.5", "--cg", "0", "0", "0",
+                                   "--inertia", "0.28", "0.34", "0.36", "--mass-tolerance", "2",
+                                   "--cg-tolerance", "0", "0", "0.01", "-o", str(out)])
+    assert res.exit_code == 0, res.stderr
+    tol = yaml.safe_load(out.read_text())["rigid_body"]["tolerances"]
+    assert tol["mass_percent"] == 2.0 and tol["cg"] == [0.0, 0.0, 0.01]
+    assert "inertia_percent" not in tol                      # not stated: exact
+
+
+def test_added_mass_stated_percent_widens_the_span():
+    from auvmodel.pipeline.added_mass.sources import merged_block
+    m = np.diag([10.0, 20.0, 30.0, 1.0, 2.0, 3.0])
+    block = merged_block({"a": {"matrix": m.tolist(), "uncertainty_percent": 10.0}}, 0.01)
+    assert block["margin"]["interval_low"][0][0] == pytest.approx(9.0)
+    assert block["margin"]["interval_high"][5][5] == pytest.approx(3.3)

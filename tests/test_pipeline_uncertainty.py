@@ -153,6 +153,12 @@ def test_pid_on_yaw_over_a_thousand_samples():
     assert len(stable) == 1000 and stable.mean() == 1.0
     pm, gm = res.samples["yaw.pid.phase_margin"], res.samples["yaw.pid.gain_margin_db"]
     assert np.all(np.isfinite(pm)) and pm.min() < res.nominal["yaw.pid.phase_margin"][0]
+    from auvmodel.pipeline.control.uncertainty_study import statistics
+    st = statistics(res)
+    assert st["yaw.pid.stable"]["stable_fraction"] == 1.0
+    assert st["yaw.pid.phase_margin"]["worst"] == pytest.approx(pm.min())
+    assert abs(st["yaw.pid.gain_margin_db"]["worst"]) == pytest.approx(
+        np.min(np.abs(gm[np.isfinite(gm)])))
     # the nominal margins are python-control's
     from auvmodel.pipeline.vehicle.plant import linearise
     ss = linearise(v, np.zeros(6), None, linear_damping(v, np.zeros(6)))

@@ -38,7 +38,7 @@ def margin_gates(spec: dict, gates: dict) -> list[dict]:
             lo, hi = delta_over_intervals(spec, dof)
             pct = 100.0 * max(abs(lo), abs(hi)) / comp["d_la"]
             out.append({"name": f"margin {dof} (compensated)", "passed": pct <= lim,
-                        "detail": f"the controller sees D_LA + delta: max|delta| over the "
+                        "detail": f"the controller sees D_LA + delta: max abs(delta) over the "
                                   f"range and the sources' intervals = {pct:.4g} % of D_LA "
                                   f"(limit {lim:g} %); raw linear {_pct(raw['linear'])}, "
                                   f"quadratic {_pct(raw['quadratic'])} enter through delta"})

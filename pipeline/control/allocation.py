@@ -57,6 +57,12 @@ class Allocation:
     exact: bool
     method: str
 
+    def __post_init__(self):
+        for name in ("thrust", "requested", "achieved", "residual", "saturated"):
+            a = np.array(getattr(self, name), copy=True)
+            a.setflags(write=False)
+            object.__setattr__(self, name, a)
+
     @property
     def norm(self) -> float:
         return float(np.linalg.norm(self.residual))

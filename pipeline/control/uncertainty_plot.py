@@ -130,8 +130,12 @@ def plot_tornado(res: StudyResult, path: str | Path, top: int = 8) -> None:
     for ax, key in zip(axes.flat, keys):
         nom = res.nominal[key][0]
         swings = [(name, lo[key], hi[key]) for name, (lo, hi) in res.swings.items()]
-        swings = [s for s in swings if np.isfinite(s[1]) and np.isfinite(s[2])]
+        swings = [s for s in swings if np.isfinite(s[1]) and np.isfinite(s[2])
+                  and abs(s[2] - s[1]) > 1e-9 * max(abs(nom), 1e-12)]
         swings.sort(key=lambda s: -abs(s[2] - s[1]))
+        if swings:           # bars too short to see are left out (the list says how many)
+            big = abs(swings[0][2] - swings[0][1])
+            swings = [s for s in swings if abs(s[2] - s[1]) >= 1e-2 * big]
         swings = swings[:top][::-1]
         y = np.arange(len(swings))
         for k, (name, lo, hi) in enumerate(swings):
@@ -141,12 +145,20 @@ def plot_tornado(res: StudyResult, path: str | Path, top: int = 8) -> None:
                     label="parameter at its high end" if k == 0 else None)
         ax.axvline(nom, color="k", lw=1)
         ax.set_yticks(y, [s[0] for s in swings], fontsize=7)
-        ax.set_title(key.replace(".", " "), fontsize=9)
+        ax.set_title(_label(key), fontsize=9)
         from auvmodel.pipeline.control.propagation import unit_of
         ax.set_xlabel(f"[{unit_of(key)}]")
         ax.grid(alpha=0.3, axis="x")
     _finish(fig, axes, len(keys), rows)
     save(fig, path, tight=False)
+
+
+LABELS = {"steady": "step: steady value", "time_constant": "step: time constant",
+          "bandwidth": "bandwidth of the linear plant", "phase_margin": "PID phase margin"}
+
+
+def _label(key: str) -> str:
+    return f"{key.split('.')[0]} {LABELS.get(key.split('.')[-1], key.split('.')[-1])}"
 
 
 def _finish(fig, axes, used: int, rows: int) -> None:

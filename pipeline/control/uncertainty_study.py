@@ -177,6 +177,11 @@ def statistics(res: StudyResult) -> dict:
         if ok.size:
             s["envelope"] = [float(ok.min()), float(ok.max())]
         s["unit"] = unit_of(k)
+        fin = res.samples[k][np.isfinite(res.samples[k])]
+        if k.endswith(".phase_margin") and fin.size:     # the worst sample: least margin
+            s["worst"] = float(fin.min())
+        if k.endswith(".gain_margin_db") and fin.size:   # closest to 0 dB, either side
+            s["worst"] = float(fin[np.argmin(np.abs(fin))])
         if k.endswith(".stable"):
             s = {"stable_fraction": float(np.mean(res.samples[k])),
                  "nominal": bool(res.nominal[k][0]), "unit": "-",

@@ -197,21 +197,7 @@ def _validated(doc: Located) -> dict:
                 raise doc.error(f"unknown DOF '{dof}' under compensator", "compensator", dof,
                                 hint=f"use one of {', '.join(DOFS)}", cls=SpecError)
             CompensatorBlock.from_block(block, Where(doc, ("compensator", dof)))
-    _migrate_margins(data)
     return data
-
-
-def _migrate_margins(data: dict) -> None:
-    """Specs written before the merge named its statistics: a margin's ``ci95`` was the
-    union of the sources' 95 % intervals (a published fit counting with its value), not a
-    95 % interval of anything; it is read under the name of what it was.  ``diff`` and a
-    re-merge see the current layout."""
-    for entry in data["damping"].values():
-        margin = entry.get("margin") if isinstance(entry, dict) else None
-        for term in ("linear", "quadratic"):
-            m = (margin or {}).get(term)
-            if isinstance(m, dict) and "ci95" in m and "nominal_ci95" not in m:
-                m["union_of_source_intervals"] = m.pop("ci95")
 
 
 def _vector3(v) -> bool:

@@ -94,7 +94,9 @@ def force_sigma(source, v: np.ndarray, floor_percent: float) -> tuple[np.ndarray
     if not any(half) and getattr(source, "rmse", None):
         data95 = np.full_like(v, Z95 * float(source.rmse))   # scatter of a published fit
     sigma = np.hypot(data95, floor_percent / 100.0 * np.abs(f)) / Z95
-    return f, sigma
+    # a source predicting no force with no uncertainty (every term zero) still gets a weight:
+    # 1 µN, far below anything measured
+    return f, np.maximum(sigma, 1e-6)
 
 
 def common_range(sources) -> tuple[float, float] | None:

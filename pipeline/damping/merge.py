@@ -78,6 +78,22 @@ class Merged:
     disagreement: Disagreement | None = None
 
 
+def term_statistics(margin_term: dict) -> dict:
+    """A margin's coefficient entry (``damping.DOF.margin.linear``) in the current names.
+
+    Specs written before the statistics were named have ``ci95``: the union of the sources'
+    95 % intervals with a published fit counting by its value — not a 95 % interval of
+    anything.  It is read as ``union_of_source_intervals``, with no ``nominal_ci95``; the
+    file itself is left as it is (``load(dump(spec)) == spec``) until a re-merge rewrites it.
+    """
+    out = dict(margin_term or {})
+    if "ci95" in out and "nominal_ci95" not in out:
+        out["union_of_source_intervals"] = out.pop("ci95")
+        out["nominal_ci95"] = None
+        out["nominal_ci95_is"] = "not in this spec (written before the merge named its intervals)"
+    return out
+
+
 def scale_to_rho(sources: list[SourceSummary], rho: float | None) -> tuple[list[SourceSummary], list[str], float | None]:
     """Scale every source to ``rho``; refuse sources of different ρ when it is unset."""
     stated = {s.rho for s in sources if s.rho is not None}

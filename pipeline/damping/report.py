@@ -1,6 +1,8 @@
 """Plain-text damping report (what ``fit-damping`` and ``merge`` show a person)."""
 from __future__ import annotations
 
+from auvmodel.pipeline.damping.merge import term_statistics
+
 
 def _num(v, fmt=".4g") -> str:
     return "-" if v is None else format(v, fmt)
@@ -63,10 +65,11 @@ def damping_report(spec: dict, dofs: list[str] | None = None) -> str:
             if margin.get("spread", "").startswith("one source"):
                 out.append(f"    {margin['spread']}")
             for term in ("linear", "quadratic"):
-                ci = (margin.get(term) or {}).get("nominal_ci95")
+                stats = term_statistics(margin.get(term) or {})
+                ci = stats.get("nominal_ci95")
                 if ci:
                     out.append(f"    {term:9s} 95 % interval of the nominal [{ci[0]:.4g}, "
-                               f"{ci[1]:.4g}] ({margin[term]['nominal_ci95_is']})")
+                               f"{ci[1]:.4g}] ({stats['nominal_ci95_is']})")
             dis = margin.get("disagreement") or {}
             if dis.get("flagged") is not None:
                 out.append(f"    {'DISAGREE' if dis['flagged'] else 'agree'}: {dis['note']}")

@@ -272,9 +272,14 @@ def model_of(spec: dict, report: ExportReport, link_origin=None,
         if np.any(d_quad):
             report.warn("quadratic damping is not moved to the link origin (it is exact only "
                         "at the spec's reference point)")
+    # a simulator file needs a density and gravity; never assume them without a word
+    for key, default, unit in (("rho", SEAWATER_RHO, "kg/m^3"), ("g", STANDARD_G, "m/s^2")):
+        if fluid.get(key) is None:
+            report.warn(f"the spec has no fluid.{key}: the export assumes {default:g} {unit}; "
+                        f"write the spec's fluid to make it explicit")
     return Model(
-        name=str(spec.get("vehicle") or "vehicle"), rho=float(fluid.get("rho") or 1025.0),
-        g=float(fluid.get("g") or 9.81), d_lin=clean(d_lin), d_quad=clean(d_quad),
+        name=str(spec.get("vehicle") or "vehicle"),
+        rho=float(fluid.get("rho") or SEAWATER_RHO), g=float(fluid.get("g") or STANDARD_G), d_lin=clean(d_lin), d_quad=clean(d_quad),
         m_a=clean(m_a), mass=None if rb.get("mass") is None else float(rb["mass"]),
         r_g=_clean_vec(r_g), r_b=_clean_vec(r_b), inertia_cg=clean(inertia), m_rb=clean(m_rb),
         volume=None if rb.get("volume") is None else float(rb["volume"]),
@@ -295,6 +300,8 @@ def vec_flu(r) -> np.ndarray:
 
 
 SIGNIFICANT = 12
+SEAWATER_RHO = 1025.0        # [kg/m^3], the export's stated default when the spec has none
+STANDARD_G = 9.81            # [m/s^2]
 
 
 def rounded(x: float) -> float:

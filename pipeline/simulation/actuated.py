@@ -46,7 +46,9 @@ class ActuatorChain:
         if key not in self._cache:
             if len(self._cache) > 4096:
                 self._cache.clear()
-            self._cache[key] = self.thrusters.commands_for(self.allocate(tau))
+            c = self.thrusters.commands_for(self.allocate(tau))
+            c.setflags(write=False)                 # shared by every caller of this τ
+            self._cache[key] = c
         return self._cache[key]
 
     def wrench(self, commands) -> np.ndarray:
@@ -72,6 +74,12 @@ class ActuatedRun:
     thrust: np.ndarray
     tau_requested: np.ndarray
     tau_applied: np.ndarray
+
+    def __post_init__(self):
+        for name in ("t", "eta", "nu", "commands", "thrust", "tau_requested", "tau_applied"):
+            a = np.array(getattr(self, name), float, copy=True)
+            a.setflags(write=False)
+            object.__setattr__(self, name, a)
 
 
 def simulate_actuated(v: Vehicle, chain: ActuatorChain, tau, duration: float,

@@ -148,7 +148,8 @@ def text_report(doc: dict) -> str:
         env = s.get("envelope") or [None, None]
         lines.append(f"  {name:32s} {_g(s['nominal']):>10s} {_g(s.get('p5')):>10s} "
                      f"{_g(s.get('p50')):>10s} {_g(s.get('p95')):>10s} {_g(env[0]):>10s} "
-                     f"{_g(env[1]):>10s}  {s['unit']}")
+                     f"{_g(env[1]):>10s}  {s['unit']}"
+                     + (f"  (worst sample {_g(s['worst'])})" if "worst" in s else ""))
     if doc["measure_next"]:
         lines.append("  measure next (interval halved about its nominal → 5-95 % spread):")
         for r in doc["measure_next"][:8]:

@@ -178,7 +178,7 @@ damping:
         interval_is: span of the sources' point values, each widened by half its direction difference
         percent: null
         nominal_ci95: null
-        nominal_ci95_is: 'not computed: starccm has no interval from data (a published fit or a dropped
+        nominal_ci95_is: 'not computed: no interval from data for starccm (a published fit or a dropped
           term)'
         source_ci95: {}
       quadratic:

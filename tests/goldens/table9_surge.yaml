@@ -30,7 +30,7 @@ damping:
         interval_is: span of the sources' point values, each widened by half its direction difference
         percent: 99.83455557724304
         nominal_ci95: null
-        nominal_ci95_is: 'not computed: pool-experiment, cfx-published has no interval from data (a published
+        nominal_ci95_is: 'not computed: no interval from data for pool-experiment, cfx-published (a published
           fit or a dropped term)'
         source_ci95: {}
       quadratic:
@@ -38,7 +38,7 @@ damping:
         interval_is: span of the sources' point values, each widened by half its direction difference
         percent: 14.400000000000004
         nominal_ci95: null
-        nominal_ci95_is: 'not computed: pool-experiment, cfx-published has no interval from data (a published
+        nominal_ci95_is: 'not computed: no interval from data for pool-experiment, cfx-published (a published
           fit or a dropped term)'
         source_ci95: {}
       spread: measured from 2 sources
@@ -52,18 +52,18 @@ damping:
         statistic: Cochran's Q on predicted forces (Birge ratio, I^2)
         n_sources: 2
         flagged: true
-        note: the two sources disagree (Birge ratio 36.6, p = 2e-293 at 0.025); with two sources which
+        note: the two sources disagree (Birge ratio 19.9, p = 4.8e-88 at 0.25); with two sources which
           one is off cannot be told
-        q: 1340.2566359302825
+        q: 395.6695559098247
         degrees_of_freedom: 1
-        p_value: 2.0183291050454447e-293
-        birge_ratio: 36.60951564730517
-        i_squared: 0.9992538742408047
-        worst_speed: 0.025
+        p_value: 4.8264807729863465e-88
+        birge_ratio: 19.891444289186865
+        i_squared: 0.9974726385058852
+        worst_speed: 0.25
         common_speed_range: [0.0, 0.5]
         forces_at_worst_speed:
-          pool-experiment: {force: 0.282125, sigma: 0.007197198576743401}
-          cfx-published: {force: 0.018097500000000002, sigma: 0.0004616794018346963}
+          pool-experiment: {force: 4.025, sigma: 0.10268045820608662}
+          cfx-published: {force: 1.789725, sigma: 0.04565708895972382}
         outlier: null
         outlier_z: null
         birge_ratio_without_outlier: null
