@@ -1,7 +1,7 @@
 # auvmodel — set-up, demo, tests and benchmarks.  Every target creates the virtual
 # environment it needs (.venv) and installs the project with all its extras (test, plot,
-# control, dist; bem in .venv-bem).  `make test` runs the whole suite in both environments;
-# `make quick` runs it in .venv without the tests marked slow, for development.
+# control, dist; bem in .venv-bem).  `make test` runs the whole suite in .venv and the BEM
+# and fast tests in .venv-bem; `make quick` runs .venv without the tests marked slow.
 PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
@@ -35,13 +35,17 @@ demo: $(STAMP)
 	$(VENV)/bin/auvmodel build $(CIS)/manifest.yaml --outdir $(OUT)
 	@echo "spec: $(OUT)/CISCREA.yaml  report: $(OUT)/CISCREA_report.md"
 
+# Every test runs at least once in an environment that can run it: the whole suite in .venv
+# (the BEM solves skip there, saying why), then in .venv-bem the BEM solves and every fast
+# test again under pandas 2.  Tests run on all cores (pytest-xdist); files stay whole on one
+# worker in .venv-bem so that capytaine's tabulation cache has one writer at a time.
 test: $(STAMP) $(BEMSTAMP)
-	$(PY) -m pytest
-	$(BEMPY) -m pytest
+	$(PY) -m pytest -n auto
+	$(BEMPY) -m pytest -n auto --dist loadfile -m "bem or not slow"
 
 # Everything but the tests marked slow (simulations, Monte Carlo, builds, wheels, BEM solves).
 quick: $(STAMP)
-	$(PY) -m pytest -m "not slow"
+	$(PY) -m pytest -n auto -m "not slow"
 
 bench: $(STAMP) $(BEMSTAMP)
 	$(PY) benchmarks/bench_parse.py

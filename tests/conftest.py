@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
 
 import pytest
@@ -86,3 +87,14 @@ def decoupled_spec(second_source: bool = True) -> dict:
                    volume=15.5 / 1000.0, r_b=(0, 0, 0))
     spec["added_mass"] = {"matrix": np.diag([12.0, 20.3, 67.1, 0.385, 0.791, 0.138]).tolist()}
     return spec
+
+
+_MANIFEST_PATHS = re.compile(r"\b(file|pool|thrust_table|mesh|primitives|layout|out): ([^,}\s]+)")
+
+
+def ciscrea_manifest_text() -> str:
+    """The CISCREA manifest with its paths made absolute, so a test can write a changed copy
+    into its own tmp_path (never into fixtures/)."""
+    text = (CISCREA / "manifest.yaml").read_text()
+    return _MANIFEST_PATHS.sub(lambda m: f"{m.group(1)}: {(CISCREA / m.group(2)).resolve()}",
+                               text)

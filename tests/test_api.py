@@ -37,16 +37,10 @@ def model(spec: dict):
         return VehicleModel(spec)
 
 
-@pytest.fixture(scope="module")
-def ciscrea_spec(tmp_path_factory) -> Path:
-    """``make demo``'s spec, built into a temporary folder from the CISCREA manifest."""
-    from auvmodel.pipeline.build.build import build
-    out = tmp_path_factory.mktemp("demo-out")
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        result = build(str(CISCREA / "manifest.yaml"), str(out),
-                       "auvmodel build fixtures/ciscrea/manifest.yaml --outdir demo-out")
-    return Path(result.spec_path)
+@pytest.fixture
+def ciscrea_spec(ciscrea_build) -> Path:
+    """``make demo``'s spec: the session's one build of the CISCREA manifest (read only)."""
+    return ciscrea_build[0] / "CISCREA.yaml"
 
 
 def test_readme_example_gives_ciscreas_mass_and_damping(ciscrea_spec, capsys):

@@ -11,15 +11,9 @@ from auvmodel.cli.main import cli
 from auvmodel.pipeline.build.manifest import read_manifest, reword
 from auvmodel.pipeline.build.manifest_schema import AM_MESH, COMPENSATOR, SECTIONS
 
-from conftest import BAD, CISCREA
+from conftest import BAD, CISCREA, ciscrea_manifest_text
 
-PATH_KEYS = re.compile(r"\b(file|pool|thrust_table|mesh|primitives|layout): ([^,}\s]+)")
-
-
-def ciscrea_text() -> str:
-    """The CISCREA manifest with its paths made absolute, so it can live anywhere."""
-    text = (CISCREA / "manifest.yaml").read_text()
-    return PATH_KEYS.sub(lambda m: f"{m.group(1)}: {(CISCREA / m.group(2)).resolve()}", text)
+ciscrea_text = ciscrea_manifest_text
 
 
 def mutated(tmp_path, old: str, new: str, text: str | None = None):

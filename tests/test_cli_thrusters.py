@@ -12,7 +12,7 @@ from auvmodel.cli.main import cli
 from auvmodel.parsers.errors import SpecError
 from auvmodel.pipeline.core import spec as specs
 
-from conftest import CISCREA, decoupled_spec
+from conftest import CISCREA, ciscrea_manifest_text, decoupled_spec
 
 LAYOUT = CISCREA / "thrusters" / "layout.yaml"
 
@@ -107,15 +107,12 @@ def test_ciscrea_build_has_its_six_propellers(ciscrea_build):
 
 
 def test_manifest_fins_are_refused_with_their_line(tmp_path):
-    text = (CISCREA / "manifest.yaml").read_text()
-    text = text.replace("  layout: thrusters/layout.yaml\n",
-                        "  layout: thrusters/layout.yaml\n  fins: [rudder]\n")
-    path = CISCREA / "manifest-fins.tmp.yaml"
+    text = ciscrea_manifest_text()
+    layout = next(line for line in text.splitlines() if line.startswith("  layout: "))
+    text = text.replace(layout + "\n", layout + "\n  fins: [rudder]\n")
+    path = tmp_path / "manifest-fins.yaml"
     path.write_text(text)
-    try:
-        res = run("build", path, "--outdir", tmp_path)
-    finally:
-        path.unlink()
+    res = run("build", path, "--outdir", tmp_path / "out")
     line = text.splitlines().index("  fins: [rudder]") + 1
     assert res.exit_code == 1 and f"{path}:{line}:" in res.stderr
     assert "fins) are not modelled" in res.stderr

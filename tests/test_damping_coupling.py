@@ -94,16 +94,21 @@ def test_cfd_steady_into_writes_the_cross_derivatives(tmp_path):
 
 
 def test_manifest_damping_matrix_block(tmp_path):
-    import shutil
+    import yaml
 
-    from conftest import FIXTURES
-    shutil.copytree(FIXTURES, tmp_path / "fixtures")           # the manifest's relative paths
-    p = tmp_path / "fixtures" / "ciscrea" / "manifest.yaml"
-    p.write_text(p.read_text().replace(
-        "compensator:", "damping_matrix:\n  - {force: sway, velocity: yaw, linear: 0.4}\n"
-        "  - {force: yaw, velocity: sway, quadratic: 0.05, reason: test}\ncompensator:").replace(
-        "{kind: uuv, neutrally_buoyant: true}",
-        "{kind: uuv, neutrally_buoyant: true, drop_quadratic_cross: true}"))
+    from conftest import ciscrea_manifest_text
+    data = yaml.safe_load(ciscrea_manifest_text())
+    data["damping_matrix"] = [{"force": "sway", "velocity": "yaw", "linear": 0.4},
+                              {"force": "yaw", "velocity": "sway", "quadratic": 0.05,
+                               "reason": "test"}]
+    for e in data["exports"]:
+        if isinstance(e, dict) and e.get("kind") == "uuv":
+            e["drop_quadratic_cross"] = True
+    # the damping matrix and the exports are all this build checks: no plots, no study
+    data["plots"] = False
+    data.pop("uncertainty", None)
+    p = tmp_path / "manifest.yaml"
+    p.write_text(yaml.safe_dump(data, sort_keys=False))
     res = CliRunner().invoke(cli, ["build", str(p), "--outdir", str(tmp_path)])
     assert res.exit_code == 0, res.stderr
     s = specs.load(tmp_path / "CISCREA.yaml")

@@ -58,6 +58,7 @@ def test_spheroid_primitives_export_and_the_gate_agrees(tmp_path):
     assert (out / "torpedo.sdf").exists() and (out / "torpedo.json").exists()
 
 
+@pytest.mark.bem
 def test_spheroid_mesh_exports(tmp_path):
     pytest.importorskip("capytaine", reason="the bem extra (capytaine) is not installed in "
                         "this environment; `make test` runs it in .venv-bem")

@@ -12,6 +12,8 @@ from auvmodel.pipeline.added_mass.mesh_checks import (MeshError, SolverMesh, che
                                            open_edges, rotation_order, signed_volume)
 from auvmodel.pipeline.added_mass.mesh_shapes import box, lamb_spheroid, sphere, spheroid
 
+pytestmark = pytest.mark.bem          # capytaine solves: run in .venv-bem
+
 SPHERE = 2.0 / 3.0 * np.pi          # 2/3 π ρ r³ for r = 1 m, ρ = 1 kg/m³ (seed 002 Table 2)
 
 

@@ -18,6 +18,8 @@ from auvmodel.parsers.errors import AuvModelError
 from auvmodel.pipeline.added_mass.bem.surface import depth_study, solve_near_surface
 from auvmodel.pipeline.added_mass.mesh_shapes import sphere
 
+pytestmark = pytest.mark.bem          # capytaine solves: run in .venv-bem
+
 R, H = 1.0, 2.0
 PARALLEL = 3.0 / 16.0 * (R / H) ** 3        # surge, sway
 NORMAL = 3.0 / 8.0 * (R / H) ** 3           # heave

@@ -8,7 +8,7 @@ from auvmodel.cli.main import cli
 from auvmodel.parsers.errors import ParseError
 from auvmodel.pipeline.build.manifest import read_manifest
 
-from conftest import CISCREA
+from conftest import CISCREA, ciscrea_manifest_text
 
 MANIFEST = CISCREA / "manifest.yaml"
 
@@ -71,17 +71,14 @@ def test_report_and_plot(built):
 @pytest.mark.slow
 def test_gate_failure_exits_3_and_manifest_errors_name_the_line(tmp_path):
     import yaml
-    data = yaml.safe_load(MANIFEST.read_text())
+    data = yaml.safe_load(ciscrea_manifest_text())
     data["gates"]["max_margin_percent"] = 10
     data["plots"] = False                       # the gate is all this build checks: no plots
     data.pop("uncertainty", None)               # and no uncertainty study
-    strict = CISCREA / "manifest-strict.tmp.yaml"
+    strict = tmp_path / "manifest-strict.yaml"
     strict.write_text(yaml.safe_dump(data, sort_keys=False))
-    try:
-        res = CliRunner().invoke(cli, ["build", str(strict), "--outdir", str(tmp_path)])
-        assert res.exit_code == 3 and "gate FAIL: margin surge" in res.stderr
-    finally:
-        strict.unlink()
+    res = CliRunner().invoke(cli, ["build", str(strict), "--outdir", str(tmp_path / "out")])
+    assert res.exit_code == 3 and "gate FAIL: margin surge" in res.stderr
     bad = tmp_path / "bad.yaml"
     bad.write_text("auvmodel_manifest: 1\nname: X\ndamping:\n  - {file: nope.csv}\n")
     res = CliRunner().invoke(cli, ["build", str(bad), "--outdir", str(tmp_path / "o")])

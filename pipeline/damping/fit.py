@@ -99,11 +99,30 @@ def _fit_once(v, r, model: str):
     return full, ols, cols, resid
 
 
+def _magnitudes(v, r) -> tuple[np.ndarray, np.ndarray]:
+    """|v| and R signed so that a dissipative point has R > 0 (zero speed counts as such)."""
+    v, r = np.asarray(v, float), np.asarray(r, float)
+    return np.abs(v), np.abs(r) * np.sign(r * v + (v == 0))
+
+
+def fit_coefficients(v: np.ndarray, r: np.ndarray, model: Model = "both") -> tuple[float, float]:
+    """The (linear, quadratic) values ``fit_direction`` returns, without its statistics.
+
+    For resampling loops (the pool's Monte Carlo refits a direction thousands of times):
+    the same NNLS, none of the standard errors, t quantiles or warnings."""
+    if model == "auto":
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", FitWarning)
+            f = fit_direction(v, r, +1, model)
+        return f.linear.value, f.quadratic.value
+    full = _fit_once(*_magnitudes(v, r), model)[0]
+    return float(max(full[0], 0.0)), float(max(full[1], 0.0))
+
+
 def fit_direction(v: np.ndarray, r: np.ndarray, direction: int, model: Model = "both",
                   where: tuple[str, ...] = (), dof: str = "", source: str = "") -> DirectionFit:
     """Fit one direction's points (``v`` and ``r`` of the same sign) on |v| and |R|."""
-    v, r = np.abs(np.asarray(v, float)), np.abs(np.asarray(r, float)) * np.sign(
-        np.asarray(r, float) * np.asarray(v, float) + (np.asarray(v) == 0))
+    v, r = _magnitudes(v, r)
     if model == "auto":
         with warnings.catch_warnings():          # only the chosen model's doubts are news
             warnings.simplefilter("ignore", FitWarning)

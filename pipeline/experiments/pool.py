@@ -76,7 +76,7 @@ def monte_carlo(runs: list[PoolRun], dof: str, model: str, draws: int = 2000,
                 seed: int = 0) -> dict[int, np.ndarray]:
     """Per direction, (draws × 2) coefficients refitted with each mark crossing moved by a
     uniform ±½ frame and the thrust by a relative normal error ``thrust_sigma``."""
-    from auvmodel.pipeline.damping.fit import fit_direction
+    from auvmodel.pipeline.damping.fit import fit_coefficients
     rng = np.random.default_rng(seed)
     sel = [r for r in runs if r.dof == dof]
     out = {}
@@ -96,8 +96,7 @@ def monte_carlo(runs: list[PoolRun], dof: str, model: str, draws: int = 2000,
                 dt = base_dt + jitter * frames
                 u = dist / dt
                 t = thrust * (1.0 + thrust_sigma * rng.standard_normal(len(rs)))
-                f = fit_direction(u, t - tether_quadratic * u * u, direction, model)
-                coefs[k] = (f.linear.value, f.quadratic.value)
+                coefs[k] = fit_coefficients(u, t - tether_quadratic * u * u, model)
         out[direction] = coefs
     return out
 
