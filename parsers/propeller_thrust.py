@@ -34,6 +34,7 @@ import numpy as np
 from . import experiments as ex
 from .errors import ParseError
 from .records import frozen_array
+from .thrust import thrust_rows
 from .registry import register_format
 
 _COLUMN = re.compile(r"(?i)^(?:thrust[\s_]*)?(forward|fwd|\+|reverse|rev|-|\u2212)$")
@@ -120,33 +121,9 @@ def read_propeller_thrust(path: str | Path) -> PropellerThrust:
     if not columns:
         raise ParseError("no thrust column beside 'command'", path, hl, text=lines[h],
                          hint="add 'forward (N)' and/or 'reverse (N)'")
-    commands, values, rows = [], [], []
-    decimal = ex.decimal_of(lines, h + 1, sep)
-    for lineno, text, fields in ex.data_rows(lines, h + 1, sep, len(headers), path):
-        cmd = ex.number(fields[0], path, lineno, "command", text, decimal)
-        if not (math.isfinite(cmd) and cmd >= 0):
-            raise ParseError(f"command '{fields[0].strip()}' is not a magnitude ≥ 0", path,
-                             lineno, text=text, hint="write command magnitudes; the "
-                                                     "direction is in the column name")
-        if commands and cmd <= commands[-1]:
-            raise ParseError(f"command {cmd:g} does not increase (previous "
-                             f"{commands[-1]:g})", path, lineno, text=text,
-                             hint="sort the rows by command and merge repeated commands")
-        row = []
-        for j, _, factor in columns:
-            v = ex.number(fields[j], path, lineno, f"column '{headers[j]}'", text, decimal)
-            if math.isinf(v) or v < 0:
-                raise ParseError(f"column '{headers[j]}': {fields[j].strip()} is not a "
-                                 "thrust magnitude ≥ 0", path, lineno, text=text,
-                                 hint="write magnitudes; the direction is in the column name")
-            row.append(v * factor)
-        commands.append(cmd)
-        values.append(row)
-        rows.append(lineno)
-    if not commands:
-        raise ParseError("the header has no data rows below it", path, hl + 1,
-                         hint="add one row per measured command")
-    cmd, val, ln = np.array(commands), np.array(values), np.array(rows)
+    cmd, val, ln = thrust_rows(lines, h, sep, headers,
+                               [(j, factor) for j, _, factor in columns], path,
+                               magnitudes=True)
     curves = {}
     for k, (j, sign, _) in enumerate(columns):
         ok = np.isfinite(val[:, k])

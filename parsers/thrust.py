@@ -181,32 +181,9 @@ def read_thrust_table(path: str | Path, thrust_deduction: float | None = None) -
     if not columns:
         raise ParseError("no thrust column beside 'command'", path, hl, text=lines[h],
                          hint="add columns such as 'surge+ (N)' and 'surge- (N)'")
-    commands, values, row_lines = [], [], []
-    decimal = ex.decimal_of(lines, h + 1, sep)
-    for lineno, text, fields in ex.data_rows(lines, h + 1, sep, len(headers), path):
-        cmd = ex.number(fields[0], path, lineno, "command", text, decimal)
-        if not math.isfinite(cmd):
-            raise ParseError(f"command '{fields[0].strip()}' is not a finite number", path,
-                             lineno, text=text, hint="every row needs its command")
-        if commands and cmd <= commands[-1]:
-            raise ParseError(f"command {cmd:g} does not increase (previous {commands[-1]:g})",
-                             path, lineno, text=text, hint="sort the rows by command and "
-                                                           "merge repeated commands")
-        row = []
-        for j, d, sign, factor in columns:
-            v = ex.number(fields[j], path, lineno, f"column '{headers[j]}'", text, decimal)
-            if math.isinf(v) or v < 0:
-                raise ParseError(f"column '{headers[j]}': {fields[j].strip()} is not a "
-                                 "thrust magnitude ≥ 0", path, lineno, text=text,
-                                 hint="write magnitudes; the direction is in the column name")
-            row.append(v * factor)
-        commands.append(cmd)
-        values.append(row)
-        row_lines.append(lineno)
-    if not commands:
-        raise ParseError("the header has no data rows below it", path, hl + 1,
-                         hint="add one row per measured command")
-    cmd_arr, val_arr, line_arr = np.array(commands), np.array(values), np.array(row_lines)
+    cmd_arr, val_arr, line_arr = thrust_rows(lines, h, sep, headers,
+                                             [(j, factor) for j, _, _, factor in columns],
+                                             path)
     curves = []
     for k, (j, d, sign, _) in enumerate(columns):
         ok = np.isfinite(val_arr[:, k])
@@ -219,6 +196,45 @@ def read_thrust_table(path: str | Path, thrust_deduction: float | None = None) -
     t = _deduction(meta, t_line, thrust_deduction, path)
     return ThrustTable(path, "thrust-table", headers[0], tuple(curves), hl, t,
                        t_line if t is not None and thrust_deduction is None else None, meta)
+
+
+def thrust_rows(lines: list[str], h: int, sep, headers: list[str],
+                columns: list[tuple[int, float]], path: str, magnitudes: bool = False
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The data rows below the header line ``h`` of a bollard-thrust table.
+
+    Returns (commands, thrusts, file lines): the commands strictly increasing (≥ 0 when
+    ``magnitudes``), each thrust column in ``columns`` ((index, factor to N or N m)) a
+    magnitude ≥ 0 in SI, NaN where a cell is empty; every refusal names ``path:line``."""
+    commands, values, row_lines = [], [], []
+    decimal = ex.decimal_of(lines, h + 1, sep)
+    for lineno, text, fields in ex.data_rows(lines, h + 1, sep, len(headers), path):
+        cmd = ex.number(fields[0], path, lineno, "command", text, decimal)
+        if not math.isfinite(cmd) or (magnitudes and cmd < 0):
+            raise ParseError(f"command '{fields[0].strip()}' is not a "
+                             f"{'magnitude ≥ 0' if magnitudes else 'finite number'}", path,
+                             lineno, text=text,
+                             hint="write command magnitudes; the direction is in the column "
+                                  "name" if magnitudes else "every row needs its command")
+        if commands and cmd <= commands[-1]:
+            raise ParseError(f"command {cmd:g} does not increase (previous {commands[-1]:g})",
+                             path, lineno, text=text, hint="sort the rows by command and "
+                                                           "merge repeated commands")
+        row = []
+        for j, factor in columns:
+            v = ex.number(fields[j], path, lineno, f"column '{headers[j]}'", text, decimal)
+            if math.isinf(v) or v < 0:
+                raise ParseError(f"column '{headers[j]}': {fields[j].strip()} is not a "
+                                 "thrust magnitude ≥ 0", path, lineno, text=text,
+                                 hint="write magnitudes; the direction is in the column name")
+            row.append(v * factor)
+        commands.append(cmd)
+        values.append(row)
+        row_lines.append(lineno)
+    if not commands:
+        raise ParseError("the header has no data rows below it", path, h + 2,
+                         hint="add one row per measured command")
+    return np.array(commands), np.array(values), np.array(row_lines)
 
 
 def _deduction(meta, line, option, path) -> float | None:

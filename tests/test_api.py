@@ -15,7 +15,7 @@ from auvmodel.parsers.records import DOFS
 from auvmodel.pipeline.core import spec as specs
 from auvmodel.pipeline.vehicle import plant
 
-from conftest import CISCREA, ROOT, decoupled_spec
+from conftest import ROOT, decoupled_spec
 
 NU = np.array([0.5, 0.0, 0.0, 0.0, 0.0, 0.0])
 

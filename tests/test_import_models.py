@@ -93,8 +93,6 @@ def test_tethys_legacy_names_read_as_u_abs_u_and_exported_back(tmp_path, simulat
     text = out.read_text()
     root = ET.fromstring(text.split("-->\n")[-1])
     terms = {e.tag: e.text for e in root.find("model/plugin")}
-    orig = {e.tag: e.text for e in ET.parse(path).getroot().iter("plugin")
-            if (e.tag and True)} if False else None
     src = next(p for p in ET.parse(path).getroot().iter("plugin")
                if p.get("name", "").endswith("Hydrodynamics"))
     for e in src:

@@ -36,6 +36,7 @@ from auvmodel.pipeline.exports.common import (ExportError, ExportReport, cob_of,
                                               to_flu, vec_flu)
 from auvmodel.pipeline.exports.gz_targets import displaced_volume, sphere_radius, target
 from auvmodel.pipeline.vehicle.matrix_checks import symmetrize
+from auvmodel.pipeline.exports.xml_text import sub
 
 AXES = "xyzkmn"
 VELS = "UVWPQR"
@@ -45,13 +46,6 @@ DEFAULT_MAX_ASYMMETRY = 0.05
 FLUID_NOTE = ("<fluid_added_mass> on the inertial, positive, symmetrised, FLU about the link "
               "origin; plugin added mass disabled")
 LEGACY_NOTE = "plugin <xDotU>-style terms, Fossen sign (negative), FLU, about the link origin"
-
-
-def _sub(parent, tag, text=None, **attrib):
-    e = ET.SubElement(parent, tag, attrib)
-    if text is not None:
-        e.text = text
-    return e
 
 
 def plugin_terms(d_lin_flu: np.ndarray, d_quad_flu: np.ndarray,
@@ -128,45 +122,45 @@ def export_gz(spec: dict, path, *, link_name: str = "base_link", model_name: str
     cob = cob_of(m, report)
 
     root = ET.Element("sdf", version=tgt.sdf_version)
-    model = _sub(root, "model", name=model_name or m.name)
-    link = _sub(model, "link", name=link_name)
-    inertial = _sub(link, "inertial")
+    model = sub(root, "model", name=model_name or m.name)
+    link = sub(model, "link", name=link_name)
+    inertial = sub(link, "inertial")
     if m.mass is not None:
         if m.r_g is not None:
-            _sub(inertial, "pose", " ".join(fmt(v) for v in vec_flu(m.r_g)) + " 0 0 0")
-        _sub(inertial, "mass", fmt(m.mass))
+            sub(inertial, "pose", " ".join(fmt(v) for v in vec_flu(m.r_g)) + " 0 0 0")
+        sub(inertial, "mass", fmt(m.mass))
         if m.inertia_cg is not None:
             i_flu = np.diag([1.0, -1.0, -1.0]) @ m.inertia_cg @ np.diag([1.0, -1.0, -1.0])
-            it = _sub(inertial, "inertia")
+            it = sub(inertial, "inertia")
             for k, (a, b) in zip(("ixx", "ixy", "ixz", "iyy", "iyz", "izz"),
                                  ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))):
-                _sub(it, k, fmt(i_flu[a, b]))
+                sub(it, k, fmt(i_flu[a, b]))
     else:
         report.warn("no rigid_body mass in the spec: <inertial> has no <mass>/<inertia>")
     if m_a_flu is not None and added_mass == "fluid":
-        fam = _sub(inertial, "fluid_added_mass")
+        fam = sub(inertial, "fluid_added_mass")
         iu = np.triu_indices(6)
         for key, i, j in zip(FLUID_KEYS, *iu):
-            _sub(fam, key, fmt(m_a_flu[i, j]))
+            sub(fam, key, fmt(m_a_flu[i, j]))
     # the Buoyancy system's volume and centre of volume (the sphere stands for the hull)
-    coll = _sub(link, "collision", name="buoyancy_volume")
-    _sub(coll, "pose", " ".join(fmt(v) for v in vec_flu(cob)) + " 0 0 0")
-    _sub(_sub(_sub(coll, "geometry"), "sphere"), "radius", fmt(sphere_radius(volume)))
+    coll = sub(link, "collision", name="buoyancy_volume")
+    sub(coll, "pose", " ".join(fmt(v) for v in vec_flu(cob)) + " 0 0 0")
+    sub(sub(sub(coll, "geometry"), "sphere"), "radius", fmt(sphere_radius(volume)))
     # bitmask 0: the sphere takes part in no contact, it is only a volume
-    _sub(_sub(_sub(coll, "surface"), "contact"), "collide_bitmask", "0")
+    sub(sub(sub(coll, "surface"), "contact"), "collide_bitmask", "0")
 
-    plugin = _sub(model, "plugin", filename=tgt.hydrodynamics[0], name=tgt.hydrodynamics[1])
-    _sub(plugin, "link_name", link_name)
+    plugin = sub(model, "plugin", filename=tgt.hydrodynamics[0], name=tgt.hydrodynamics[1])
+    sub(plugin, "link_name", link_name)
     if namespace:
-        _sub(plugin, "namespace", namespace)
+        sub(plugin, "namespace", namespace)
     legacy = m_a_flu if added_mass == "legacy" else None
     if legacy is None:
         # every diagonal written, zero here: pre-#1784 plugins default xDotU = 5 ...
         legacy = np.zeros((6, 6))
     for name, value in plugin_terms(d_lin, d_quad, legacy):
-        _sub(plugin, name, fmt(value))
-    _sub(plugin, "disable_added_mass", "true" if added_mass == "fluid" else "false")
-    _sub(plugin, "disable_coriolis", "true" if disable_coriolis else "false")
+        sub(plugin, name, fmt(value))
+    sub(plugin, "disable_added_mass", "true" if added_mass == "fluid" else "false")
+    sub(plugin, "disable_coriolis", "true" if disable_coriolis else "false")
     if spec.get("actuators"):                 # thrusters: pipeline/exports/thrusters.py
         from auvmodel.pipeline.exports.thrusters import add_gz_thrusters
         add_gz_thrusters(model, spec, link_name, m.rho, report)

@@ -33,28 +33,17 @@ UUV Simulator (``uuv_gazebo_plugins/src/ThrusterPlugin.cc``, ``ThrusterConversio
 from __future__ import annotations
 
 import math
-import xml.etree.ElementTree as ET
 
 import numpy as np
 
 from auvmodel.pipeline.exports.common import ExportError, ExportReport, fmt, vec_flu
 from auvmodel.pipeline.vehicle.thrusters import Thruster, thrusters_from_block
+from auvmodel.pipeline.exports.xml_text import numbers, sub
 
 PROPELLER_MASS = 1e-3          # [kg] per propeller link (UUV Simulator's snippet uses 0.001)
 PROPELLER_INERTIA = 1e-6       # [kg m^2]
 GZ_PLUGIN = ("gz-sim-thruster-system", "gz::sim::systems::Thruster")
 UUV_PLUGIN = "libuuv_thruster_ros_plugin.so"
-
-
-def _sub(parent, tag, text=None, **attrib):
-    e = ET.SubElement(parent, tag, attrib)
-    if text is not None:
-        e.text = text
-    return e
-
-
-def _nums(a) -> str:
-    return " ".join(fmt(v) for v in np.asarray(a, float).ravel())
 
 
 def _thrusters(spec: dict, report: ExportReport):
@@ -66,18 +55,18 @@ def _thrusters(spec: dict, report: ExportReport):
 
 
 def _inertial(link, sdf: bool) -> None:
-    inertial = _sub(link, "inertial")
+    inertial = sub(link, "inertial")
     if sdf:
-        _sub(inertial, "mass", fmt(PROPELLER_MASS))
-        it = _sub(inertial, "inertia")
+        sub(inertial, "mass", fmt(PROPELLER_MASS))
+        it = sub(inertial, "inertia")
         for k in ("ixx", "iyy", "izz"):
-            _sub(it, k, fmt(PROPELLER_INERTIA))
+            sub(it, k, fmt(PROPELLER_INERTIA))
         for k in ("ixy", "ixz", "iyz"):
-            _sub(it, k, "0")
+            sub(it, k, "0")
         return
-    _sub(inertial, "origin", xyz="0 0 0", rpy="0 0 0")
-    _sub(inertial, "mass", value=fmt(PROPELLER_MASS))
-    _sub(inertial, "inertia", ixx=fmt(PROPELLER_INERTIA), iyy=fmt(PROPELLER_INERTIA),
+    sub(inertial, "origin", xyz="0 0 0", rpy="0 0 0")
+    sub(inertial, "mass", value=fmt(PROPELLER_MASS))
+    sub(inertial, "inertia", ixx=fmt(PROPELLER_INERTIA), iyy=fmt(PROPELLER_INERTIA),
          izz=fmt(PROPELLER_INERTIA), ixy="0", ixz="0", iyz="0")
 
 
@@ -90,20 +79,20 @@ def add_gz_thrusters(model, spec: dict, link_name: str, rho: float, report: Expo
     th, origin = _thrusters(spec, report)
     for t in th.thrusters:
         link_n, joint_n = f"thruster_{t.name}", f"thruster_{t.name}_joint"
-        link = _sub(model, "link", name=link_n)
-        _sub(link, "pose", _nums(vec_flu(t.position - origin)) + " 0 0 0")
+        link = sub(model, "link", name=link_n)
+        sub(link, "pose", numbers(vec_flu(t.position - origin)) + " 0 0 0")
         _inertial(link, sdf=True)
-        joint = _sub(model, "joint", name=joint_n, type="revolute")
-        _sub(joint, "parent", link_name)
-        _sub(joint, "child", link_n)
-        axis = _sub(joint, "axis")
-        _sub(axis, "xyz", _nums(vec_flu(t.direction)))
-        lim = _sub(axis, "limit")
-        _sub(lim, "lower", "-1e+16")
-        _sub(lim, "upper", "1e+16")
-        plugin = _sub(model, "plugin", filename=GZ_PLUGIN[0], name=GZ_PLUGIN[1])
-        _sub(plugin, "joint_name", joint_n)
-        _sub(plugin, "fluid_density", fmt(rho))
+        joint = sub(model, "joint", name=joint_n, type="revolute")
+        sub(joint, "parent", link_name)
+        sub(joint, "child", link_n)
+        axis = sub(joint, "axis")
+        sub(axis, "xyz", numbers(vec_flu(t.direction)))
+        lim = sub(axis, "limit")
+        sub(lim, "lower", "-1e+16")
+        sub(lim, "upper", "1e+16")
+        plugin = sub(model, "plugin", filename=GZ_PLUGIN[0], name=GZ_PLUGIN[1])
+        sub(plugin, "joint_name", joint_n)
+        sub(plugin, "fluid_density", fmt(rho))
         c = spec["actuators"]["thrusters"][t.name]["curve"]
         if command == "angvel":
             if c["kind"] != "gz":
@@ -113,16 +102,16 @@ def add_gz_thrusters(model, spec: dict, link_name: str, rho: float, report: Expo
             lo, hi = t.command_limits
         else:
             lo, hi = t.thrust_limits
-        _sub(plugin, "use_angvel_cmd", "true" if command == "angvel" else "false")
-        _sub(plugin, "max_thrust_cmd", fmt(hi))
-        _sub(plugin, "min_thrust_cmd", fmt(lo))
+        sub(plugin, "use_angvel_cmd", "true" if command == "angvel" else "false")
+        sub(plugin, "max_thrust_cmd", fmt(hi))
+        sub(plugin, "min_thrust_cmd", fmt(lo))
         if c["kind"] == "gz":
             if not math.isclose(c["fluid_density"], rho, rel_tol=1e-12):
                 report.warn(f"thruster {t.name}: its gz coefficient was given for rho = "
                             f"{c['fluid_density']:g}, the export's fluid is {rho:g}")
-            _sub(plugin, "thrust_coefficient", fmt(c["thrust_coefficient"]))
-            _sub(plugin, "propeller_diameter", fmt(c["propeller_diameter"]))
-        _sub(plugin, "velocity_control", "true")
+            sub(plugin, "thrust_coefficient", fmt(c["thrust_coefficient"]))
+            sub(plugin, "propeller_diameter", fmt(c["propeller_diameter"]))
+        sub(plugin, "velocity_control", "true")
         if t.time_constant:
             report.notes.append(f"thruster {t.name}: gz-sim applies thrust without lag; the "
                                 f"time constant {t.time_constant:g} s is not exported")
@@ -135,25 +124,25 @@ def add_gz_thrusters(model, spec: dict, link_name: str, rho: float, report: Expo
 
 
 def _conversion(plugin, t: Thruster, curve: dict, samples: int, report: ExportReport) -> None:
-    conv = _sub(plugin, "conversion")
+    conv = sub(plugin, "conversion")
     kind = curve["kind"]
     if kind == "table":
         x, y, gap = linear_samples(t, samples)
-        _sub(conv, "type", "LinearInterp")
-        _sub(conv, "inputValues", _nums(x))
-        _sub(conv, "outputValues", _nums(y))
+        sub(conv, "type", "LinearInterp")
+        sub(conv, "inputValues", numbers(x))
+        sub(conv, "outputValues", numbers(y))
         report.notes.append(f"thruster {t.name}: LinearInterp of {len(x)} samples, within "
                             f"{gap:.3g} N of the PCHIP curve")
         return
     kf, kr = t.curve.k_forward, t.curve.k_reverse
     if kf == kr:
-        _sub(conv, "type", "Basic")
-        _sub(conv, "rotorConstant", fmt(kf))
+        sub(conv, "type", "Basic")
+        sub(conv, "rotorConstant", fmt(kf))
     else:
-        _sub(conv, "type", "Bessa")
+        sub(conv, "type", "Bessa")
         for tag, v in (("rotorConstantL", kr), ("rotorConstantR", kf), ("deltaL", 0.0),
                        ("deltaR", 0.0)):
-            _sub(conv, tag, fmt(v))
+            sub(conv, tag, fmt(v))
 
 
 def linear_samples(t: Thruster, per_interval: int = 8) -> tuple[np.ndarray, np.ndarray, float]:
@@ -188,36 +177,36 @@ def add_uuv_thrusters(robot, spec: dict, link_name: str, report: ExportReport,
         joint_n = f"{link_n}_joint"
         d = vec_flu(t.direction)
         rpy = (0.0, -math.asin(max(-1.0, min(1.0, d[2]))), math.atan2(d[1], d[0]))
-        joint = _sub(robot, "joint", name=joint_n, type="continuous")
-        _sub(joint, "origin", xyz=_nums(vec_flu(t.position - origin)), rpy=_nums(rpy))
-        _sub(joint, "axis", xyz="1 0 0")
-        _sub(joint, "parent", link=link_name)
-        _sub(joint, "child", link=link_n)
-        link = _sub(robot, "link", name=link_n)
+        joint = sub(robot, "joint", name=joint_n, type="continuous")
+        sub(joint, "origin", xyz=numbers(vec_flu(t.position - origin)), rpy=numbers(rpy))
+        sub(joint, "axis", xyz="1 0 0")
+        sub(joint, "parent", link=link_name)
+        sub(joint, "child", link=link_n)
+        link = sub(robot, "link", name=link_n)
         _inertial(link, sdf=False)
         # Gazebo classic ignores the pose of a joint whose child has no collision (the
         # UUV Simulator thruster snippet says so): a vanishing cylinder
-        col = _sub(link, "collision")
-        _sub(col, "origin", xyz="0 0 0", rpy="0 0 0")
-        _sub(_sub(col, "geometry"), "cylinder", length="1e-06", radius="1e-06")
-        gz = _sub(robot, "gazebo")
-        plugin = _sub(gz, "plugin", name=f"{t.name}_thruster_model", filename=UUV_PLUGIN)
-        _sub(plugin, "linkName", link_n)
-        _sub(plugin, "jointName", joint_n)
-        _sub(plugin, "thrusterID", str(k))
-        _sub(plugin, "gain", "1")
-        _sub(plugin, "clampMin", fmt(t.command_limits[0]))
-        _sub(plugin, "clampMax", fmt(t.command_limits[1]))
-        _sub(plugin, "thrustMin", fmt(t.thrust_limits[0]))
-        _sub(plugin, "thrustMax", fmt(t.thrust_limits[1]))
-        _sub(plugin, "thrust_efficiency", "1")
-        _sub(plugin, "propeller_efficiency", "1")
-        dyn = _sub(plugin, "dynamics")
+        col = sub(link, "collision")
+        sub(col, "origin", xyz="0 0 0", rpy="0 0 0")
+        sub(sub(col, "geometry"), "cylinder", length="1e-06", radius="1e-06")
+        gz = sub(robot, "gazebo")
+        plugin = sub(gz, "plugin", name=f"{t.name}_thruster_model", filename=UUV_PLUGIN)
+        sub(plugin, "linkName", link_n)
+        sub(plugin, "jointName", joint_n)
+        sub(plugin, "thrusterID", str(k))
+        sub(plugin, "gain", "1")
+        sub(plugin, "clampMin", fmt(t.command_limits[0]))
+        sub(plugin, "clampMax", fmt(t.command_limits[1]))
+        sub(plugin, "thrustMin", fmt(t.thrust_limits[0]))
+        sub(plugin, "thrustMax", fmt(t.thrust_limits[1]))
+        sub(plugin, "thrust_efficiency", "1")
+        sub(plugin, "propeller_efficiency", "1")
+        dyn = sub(plugin, "dynamics")
         if t.time_constant:
-            _sub(dyn, "type", "FirstOrder")
-            _sub(dyn, "timeConstant", fmt(t.time_constant))
+            sub(dyn, "type", "FirstOrder")
+            sub(dyn, "timeConstant", fmt(t.time_constant))
         else:
-            _sub(dyn, "type", "ZeroOrder")
+            sub(dyn, "type", "ZeroOrder")
         _conversion(plugin, t, spec["actuators"]["thrusters"][t.name]["curve"], samples,
                     report)
     report.notes.append(f"{len(th.thrusters)} thrusters: joint origins in the FLU frame of "

@@ -35,19 +35,9 @@ from auvmodel.parsers.records import DOFS
 
 from auvmodel.pipeline.exports.common import (ExportError, ExportReport, cob_of, fmt, model_of,
                                               rounded_tree, vec_flu, volume_of)
+from auvmodel.pipeline.exports.xml_text import numbers, sub
 
 PLUGIN_FILE = "libuuv_underwater_object_ros_plugin.so"
-
-
-def _sub(parent, tag, text=None, **attrib):
-    e = ET.SubElement(parent, tag, attrib)
-    if text is not None:
-        e.text = text
-    return e
-
-
-def _nums(a) -> str:
-    return " ".join(fmt(v) for v in np.asarray(a, float).ravel())
 
 
 def default_params_path(path: Path) -> Path:
@@ -117,34 +107,34 @@ def export_uuv(spec: dict, path, *, link_name: str = "base_link", params_path=No
     robot = ET.Element("robot", {"name": model_name or m.name,
                                  "xmlns:xacro": "http://www.ros.org/wiki/xacro"})
     flag = f"{_ident(model_name or m.name)}_standalone"
-    _sub(robot, "xacro:arg", name=flag, default="true")
-    standalone = _sub(robot, "xacro:if", value=f"$(arg {flag})")
+    sub(robot, "xacro:arg", name=flag, default="true")
+    standalone = sub(robot, "xacro:if", value=f"$(arg {flag})")
     _standalone_link(standalone, full_link, m, dims)
-    gz = _sub(robot, "gazebo")
-    plugin = _sub(gz, "plugin", name=f"{_ident(full_link)}_uuv_plugin", filename=PLUGIN_FILE)
-    _sub(plugin, "fluid_density", fmt(m.rho))
-    _sub(plugin, "flow_velocity_topic", flow_velocity_topic)
-    _sub(plugin, "debug", "0")
-    link = _sub(plugin, "link", name=full_link)
-    _sub(link, "neutrally_buoyant", "1" if volume is None else "0")
+    gz = sub(robot, "gazebo")
+    plugin = sub(gz, "plugin", name=f"{_ident(full_link)}_uuv_plugin", filename=PLUGIN_FILE)
+    sub(plugin, "fluid_density", fmt(m.rho))
+    sub(plugin, "flow_velocity_topic", flow_velocity_topic)
+    sub(plugin, "debug", "0")
+    link = sub(plugin, "link", name=full_link)
+    sub(link, "neutrally_buoyant", "1" if volume is None else "0")
     if volume is not None:
-        _sub(link, "volume", fmt(volume))
+        sub(link, "volume", fmt(volume))
     else:
         report.warn("no volume in the spec: neutrally_buoyant = 1 (declared)")
     if dims is not None:
-        box = _sub(link, "box")
-        _sub(box, "width", fmt(dims[1]))
-        _sub(box, "length", fmt(dims[0]))
-        _sub(box, "height", fmt(dims[2]))
+        box = sub(link, "box")
+        sub(box, "width", fmt(dims[1]))
+        sub(box, "length", fmt(dims[0]))
+        sub(box, "height", fmt(dims[2]))
     else:
         report.warn("no vehicle dimensions: no <box> (the plugin then takes Gazebo's bounding "
                     "box, which it notes is unreliable, for partial submergence)")
-    _sub(link, "center_of_buoyancy", _nums(cob))
-    hm = _sub(link, "hydrodynamic_model")
-    _sub(hm, "type", "fossen")
-    _sub(hm, "added_mass", _nums(m_a))
-    _sub(hm, "linear_damping", _nums(lin))
-    _sub(hm, "quadratic_damping", _nums(quad))
+    sub(link, "center_of_buoyancy", numbers(cob))
+    hm = sub(link, "hydrodynamic_model")
+    sub(hm, "type", "fossen")
+    sub(hm, "added_mass", numbers(m_a))
+    sub(hm, "linear_damping", numbers(lin))
+    sub(hm, "quadratic_damping", numbers(quad))
     if spec.get("actuators"):                 # thrusters: pipeline/exports/thrusters.py
         from auvmodel.pipeline.exports.thrusters import add_uuv_thrusters
         add_uuv_thrusters(robot, spec, full_link, report)
@@ -192,17 +182,17 @@ def _ident(name: str) -> str:
 
 def _standalone_link(parent, name: str, m, dims) -> None:
     """The link for standalone use (a URDF needs one): inertial at the CG, FLU."""
-    link = _sub(parent, "link", name=name)
+    link = sub(parent, "link", name=name)
     if m.mass is None:
         return
-    inertial = _sub(link, "inertial")
+    inertial = sub(link, "inertial")
     r_g = np.zeros(3) if m.r_g is None else m.r_g
-    _sub(inertial, "origin", xyz=_nums(vec_flu(r_g)), rpy="0 0 0")
-    _sub(inertial, "mass", value=fmt(m.mass))
+    sub(inertial, "origin", xyz=numbers(vec_flu(r_g)), rpy="0 0 0")
+    sub(inertial, "mass", value=fmt(m.mass))
     if m.inertia_cg is not None:
         i = np.diag([1.0, -1.0, -1.0]) @ m.inertia_cg @ np.diag([1.0, -1.0, -1.0])
-        _sub(inertial, "inertia", ixx=fmt(i[0, 0]), ixy=fmt(i[0, 1]), ixz=fmt(i[0, 2]),
+        sub(inertial, "inertia", ixx=fmt(i[0, 0]), ixy=fmt(i[0, 1]), ixz=fmt(i[0, 2]),
              iyy=fmt(i[1, 1]), iyz=fmt(i[1, 2]), izz=fmt(i[2, 2]))
     if dims is not None:
-        geom = _sub(_sub(link, "collision"), "geometry")
-        _sub(geom, "box", size=_nums(dims))
+        geom = sub(sub(link, "collision"), "geometry")
+        sub(geom, "box", size=numbers(dims))
