@@ -15,7 +15,7 @@ export CAPYTAINE_CACHE_DIR ?= $(CURDIR)/.cache/capytaine
 OUT    ?= demo-out
 CIS    := fixtures/ciscrea
 
-.PHONY: demo test quick bench bench-uncertainty fixtures goldens clean
+.PHONY: demo test quick bench bench-uncertainty bench-identify fixtures goldens clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -53,11 +53,16 @@ bench: $(STAMP) $(BEMSTAMP)
 	$(PY) benchmarks/bench_wamit.py
 	$(PY) benchmarks/bench_batch.py
 	$(PY) benchmarks/bench_uncertainty.py
+	$(PY) benchmarks/bench_identify.py
 	OMP_NUM_THREADS=1 $(BEMPY) benchmarks/bench_bem.py
 
 # 10,000 sampled 6-DOF step responses, vectorised RK4 against a loop of solve_ivp (>= 20x).
 bench-uncertainty: $(STAMP)
 	$(PY) benchmarks/bench_uncertainty.py
+
+# A 30-minute 6-DOF log at 50 Hz (90,000 samples) identified: wall time and peak memory.
+bench-identify: $(STAMP)
+	$(PY) benchmarks/bench_identify.py
 
 # Regenerate the CISCREA and bad-input fixtures (deterministic) and the exact-text goldens.
 fixtures: $(STAMP)

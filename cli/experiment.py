@@ -1,4 +1,4 @@
-"""``auvmodel experiment``: pool runs and free-decay tests."""
+"""``auvmodel experiment``: pool runs, free-decay tests and free-running logs."""
 from __future__ import annotations
 
 import click
@@ -8,7 +8,7 @@ from .common import command_line, parse_added_mass, write_output
 
 @click.group("experiment")
 def experiment():
-    """Experiment sources: pool runs timed by camera, free-decay tests."""
+    """Experiment sources: pool runs, free-decay tests, free-running logs."""
 
 
 @experiment.command("pool")
@@ -94,3 +94,42 @@ def decay(tracks, setup_path, ratio, rho_full, select, coupling, damping, source
     if "scaled" in block:
         summary["scaled"] = block["scaled"]
     click.echo(yaml.safe_dump(summary, sort_keys=False), err=True, nl=False)
+
+
+@experiment.command("trajectory")
+@click.argument("logs", nargs=-1, required=True, type=click.Path(dir_okay=False))
+@click.option("--source", default="trajectory", show_default=True, help="Name of the source.")
+@click.option("--format", "fmt", help="Format of the logs (see `auvmodel formats`).")
+@click.option("--rate", type=float, help="Grid rate [Hz] (default: fastest velocity channel).")
+@click.option("--start", type=float, help="Use the logs from this time [s, from their start].")
+@click.option("--stop", type=float, help="Use the logs up to this time [s].")
+@click.option("--window", type=float, default=0.5, show_default=True,
+              help="Savitzky-Golay window (order 3) for the derivatives [s].")
+@click.option("--oe-window", type=float, default=60.0, show_default=True,
+              help="Output-error simulation windows [s], each from the logged state.")
+@click.option("--equation-error-only", is_flag=True, help="Skip the output-error step.")
+@click.option("--max-relative", type=float, default=0.5, show_default=True,
+              help="Refuse a coefficient whose 95 % half-width exceeds this x |value|.")
+@click.option("--dof", "dofs", multiple=True, type=click.Choice(
+    ["surge", "sway", "heave", "roll", "pitch", "yaw"]), help="Identify only these DOFs.")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
+              help="Create or update this spec (its experiment sources only).")
+@click.option("-q", "--quiet", is_flag=True, help="No report on stderr.")
+def trajectory(logs, source, fmt, rate, start, stop, window, oe_window, equation_error_only,
+               max_relative, dofs, out, quiet):
+    """M_ii, D_L and D_Q with 95 % intervals from free-running logs (time, nu, tau)."""
+    from auvmodel.pipeline.core import spec as specs
+    from auvmodel.pipeline.experiments.identification import IdentifyOptions
+    from auvmodel.pipeline.stages.trajectory import (TrajectoryOptions, experiment_trajectory,
+                                                     identification_report)
+
+    ident = IdentifyOptions(window=window, oe_window=oe_window,
+                            output_error=not equation_error_only, max_relative=max_relative,
+                            dofs=tuple(dofs) or None)
+    opts = TrajectoryOptions(source=source, format=fmt, rate=rate, start=start, stop=stop,
+                             identify=ident)
+    spec = specs.read_spec_for_update(out) if out else None
+    spec, result = experiment_trajectory(list(logs), spec, command_line(), opts)
+    write_output(specs.dump(spec), out)
+    if not quiet:
+        click.echo(identification_report(result), err=True, nl=False)

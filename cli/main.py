@@ -29,7 +29,7 @@ COMMANDS = {
     "simulate": ("auvmodel.cli.simulate", "simulate",
                  "Simulate the nonlinear 6-DOF model (and its linear and compensated forms)."),
     "experiment": ("auvmodel.cli.experiment", "experiment",
-                   "Experiment sources: pool runs timed by camera, free-decay tests."),
+                   "Experiment sources: pool runs, free-decay tests, free-running logs."),
     "cfd": ("auvmodel.cli.cfd", "cfd",
             "CFD study tools: mesh independence, validation, forced oscillation, sweeps."),
     "build": ("auvmodel.cli.build", "build",
@@ -45,6 +45,8 @@ COMMANDS = {
     "history": ("auvmodel.cli.history", "history",
                 "Converged value of one run's monitor history."),
     "formats": ("auvmodel.cli.formats", "formats", "List the input formats auvmodel reads."),
+    "validate": ("auvmodel.cli.validate", "validate",
+                 "Fit % of a spec's predictions against free-running logs (exit 3: gate)."),
     "thrusters": ("auvmodel.cli.thrusters", "thrusters",
                   "Thrusters: configuration matrix, attainable wrench, speed envelope."),
 }

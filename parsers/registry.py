@@ -134,3 +134,4 @@ def _load_all() -> None:
                    tracks, wamit, waypoints)
     from . import propeller_thrust, thruster_layout  # noqa: F401  (thrusters)
     from . import model_files, simulator_models  # noqa: F401  (simulator model imports)
+    from . import trajectory_log  # noqa: F401  (free-running logs)

@@ -6,7 +6,8 @@ from __future__ import annotations
 
 FAMILIES = {"table", "report", "residuals", "sweep-file", "published-fit", "added-mass",
             "wamit-out", "hydrostatics", "mesh", "thrust-table", "timing-log", "track",
-            "decay-setup", "mesh-study", "waypoints", "thrust-schedule", "simulator-model"}
+            "decay-setup", "mesh-study", "waypoints", "thrust-schedule", "simulator-model",
+            "trajectory-log"}
 
 SAMPLES = {
     # CFD drag exports
@@ -86,6 +87,10 @@ SAMPLES.update({
                       ".json"),
     "mss-mat": (b"", ".mat"),
 })
+# free-running logs
+SAMPLES["trajectory-log"] = ("t (s),u (m/s),r (deg/s),X (N),N (N m)\n0.0,0.1,,5,0\n"
+                             "0.1,,1.5,5,0\n", ".csv")
+
 BINARY = {"mss-mat"}
 
 
@@ -111,6 +116,7 @@ RECORD = {"starccm-report": "ReportTable", "fluent-transcript": "ResidualHistory
 RECORD.update({"propeller-thrust": "PropellerThrust", "thruster-layout": "ThrusterLayout"})
 RECORD.update({f: "SimulatorModel" for f in ("gz-sdf", "uuv-xacro", "uuv-params",
                                               "model-json", "mss-mat")})
+RECORD.update({"trajectory-log": "TrajectoryLog"})
 RECORD.update({f: "Table" for f in SAMPLES if f not in RECORD})
 
 # options a format needs to read its sample (no density is ever defaulted)
