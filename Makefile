@@ -54,7 +54,7 @@ bench: $(STAMP) $(BEMSTAMP)
 	$(PY) benchmarks/bench_batch.py
 	$(PY) benchmarks/bench_uncertainty.py
 	$(PY) benchmarks/bench_identify.py
-	OMP_NUM_THREADS=1 $(BEMPY) benchmarks/bench_bem.py
+	$(BEMPY) benchmarks/bench_bem.py
 
 # 10,000 sampled 6-DOF step responses, vectorised RK4 against a loop of solve_ivp (>= 20x).
 bench-uncertainty: $(STAMP)

@@ -13,6 +13,9 @@ import tempfile
 import time
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _report import check, exit_code  # noqa: E402
+
 ROOT = Path(__file__).resolve().parent.parent
 TABLE = ROOT / "fixtures" / "ciscrea" / "tables" / "table7_starccm.csv"
 N = 200
@@ -30,7 +33,7 @@ def main(parts=("pool", "cli")) -> int:
         pool_part(Job, run_batch)
     if "cli" in parts:
         cli_part(Job, run_batch)
-    return 0
+    return exit_code()
 
 
 def pool_part(Job, run_batch) -> None:
@@ -38,8 +41,8 @@ def pool_part(Job, run_batch) -> None:
              for k in range(N)]
     t1 = timed(lambda: run_batch(heavy, 1))
     t2 = timed(lambda: run_batch(heavy, 2))
-    print(f"{N} jobs of 0.5 s: --jobs 1 {t1:.1f} s, --jobs 2 {t2:.1f} s, "
-          f"speed-up {t1 / t2:.2f}x (target >= 1.7x)", flush=True)
+    print(check(f"{N} jobs of 0.5 s: --jobs 1 {t1:.1f} s, --jobs 2 {t2:.1f} s, "
+                f"speed-up {t1 / t2:.2f}x", t1 / t2, ">= 1.7x"), flush=True)
 
 
 def cli_part(Job, run_batch) -> None:
@@ -62,9 +65,9 @@ def cli_part(Job, run_batch) -> None:
                 subprocess.run([exe, "build", str(p), "--outdir", str(tmp / "cli" / p.stem)],
                                check=True, capture_output=True)
         tc = timed(separate)
-        print(f"{N} small builds (damping-only manifests, no plot): one batch {tb:.1f} s, "
-              f"{N} CLI invocations {tc:.1f} s, ratio {tc / tb:.1f}x (target >= 10x)",
-              flush=True)
+        print(check(f"{N} small builds (damping-only manifests, no plot): one batch "
+                    f"{tb:.1f} s, {N} CLI invocations {tc:.1f} s, ratio {tc / tb:.1f}x",
+                    tc / tb, ">= 10x"), flush=True)
 
 
 if __name__ == "__main__":

@@ -1,5 +1,5 @@
 """Benchmark: the ``added-mass --mesh`` path against a plain capytaine solve of the same
-full mesh, at equal panel count, median of interleaved repeats, OMP_NUM_THREADS=1.
+full mesh, at equal panel count, median of interleaved repeats, threads as installed.
 
 * a box with two symmetry planes, about 2300 panels (target ≥ 3×);
 * an axisymmetric AUV hull (Myring-like profile) along x (target ≥ 10×);
@@ -11,12 +11,11 @@ from __future__ import annotations
 import os
 import sys
 
-os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(__file__))
-from _report import interleaved, line, ratio  # noqa: E402
+from _report import check, exit_code, interleaved, line, ratio, threads  # noqa: E402
 
 REPEATS = 7
 
@@ -61,7 +60,7 @@ def main() -> int:
              ("AUV hull, axisymmetric", revolution(myring, 0.0, 2.0, 64, 48), "rotation-48",
               ">= 10x")]
     print(f"added-mass --mesh against plain capytaine ({REPEATS} interleaved repeats, "
-          f"OMP_NUM_THREADS={os.environ['OMP_NUM_THREADS']})")
+          f"threads as installed: {threads()})")
     for name, mesh, sym, target in cases:
         ours_a = bem.solve(mesh, 1025.0)
         assert ours_a.symmetry == sym, ours_a.symmetry
@@ -73,8 +72,8 @@ def main() -> int:
         print(line("plain capytaine", t["plain"]))
         print(line("auvmodel --mesh", t["ours"]))
         print(ratio("speed-up (median)", t["plain"], t["ours"], target))
-        print(f"  {'max difference':28s} {diff:8.1e}    (target <= 1e-5)")
-    return 0
+        print(check(f"  {'max difference':28s} {diff:8.1e}", diff, "<= 1e-5"))
+    return exit_code()
 
 
 if __name__ == "__main__":

@@ -12,7 +12,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, os.path.dirname(__file__))
-from _report import interleaved, line, ratio  # noqa: E402
+from _report import exit_code, interleaved, line, ratio  # noqa: E402
 
 RUNS = 20
 
@@ -28,7 +28,7 @@ def main() -> int:
     print(line("python -c 'import click'", t["click"]))
     print(line("auvmodel --help", t["ours"]))
     print(ratio("ratio (median)", t["ours"], t["click"], "<= 1.2x"))
-    return 0
+    return exit_code()
 
 
 if __name__ == "__main__":

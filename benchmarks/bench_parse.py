@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
-from _report import interleaved, line, ratio  # noqa: E402
+from _report import exit_code, interleaved, line, ratio  # noqa: E402
 
 ROWS = 1_000_000
 OUT = Path(__file__).resolve().parent.parent / "bench-out"
@@ -49,7 +49,7 @@ def main() -> int:
     print(line("pandas.read_csv", t["pandas"]))
     print(line("auvmodel reader", t["ours"]))
     print(ratio("ratio (median)", t["ours"], t["pandas"], "<= 1.5x"))
-    return 0
+    return exit_code()
 
 
 if __name__ == "__main__":

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
-from _report import interleaved, line, ratio  # noqa: E402
+from _report import exit_code, interleaved, line, ratio  # noqa: E402
 
 OUT = Path(__file__).resolve().parent.parent / "bench-out"
 BODIES, PERIODS = 10, 200
@@ -50,7 +50,7 @@ def main() -> int:
     print(line("pandas.read_csv", t["pandas"]))
     print(line("auvmodel read_wamit_1", t["ours"]))
     print(ratio("ratio (median)", t["ours"], t["pandas"], "<= 1.5x"))
-    return 0
+    return exit_code()
 
 
 if __name__ == "__main__":
