@@ -20,13 +20,13 @@ CIS    := fixtures/ciscrea
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip "setuptools>=64" wheel
-	$(PY) -m pip install --quiet -e ".[test,plot,control,dist]"
+	$(PY) -m pip install --quiet -e ".[test,plot,control,dist,logs]"
 	@touch $(STAMP)
 
 $(BEMSTAMP): pyproject.toml
 	$(PYTHON) -m venv $(BEMVENV)
 	$(BEMPY) -m pip install --quiet --upgrade pip "setuptools>=64" wheel
-	$(BEMPY) -m pip install --quiet -e ".[test,plot,control,bem]"
+	$(BEMPY) -m pip install --quiet -e ".[test,plot,control,bem,logs]"
 	@touch $(BEMSTAMP)
 
 # The main job on the bundled example: CISCREA (seed 000) built end to end from its manifest
