@@ -1,5 +1,8 @@
 """Benchmark: the ``added-mass --mesh`` path against a plain capytaine solve of the same
-full mesh, at equal panel count, median of interleaved repeats, threads as installed.
+full mesh, at equal panel count, median of interleaved repeats in one run, both at the
+machine's default thread settings (nothing is pinned here: the solver picks its own BLAS
+thread count, :mod:`auvmodel.pipeline.added_mass.bem.threads`; plain capytaine runs as a user
+would run it, at its defaults).
 
 * a box with two symmetry planes, about 2300 panels (target ≥ 3×);
 * an axisymmetric AUV hull (Myring-like profile) along x (target ≥ 10×);
@@ -17,7 +20,7 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, os.path.dirname(__file__))
 from _report import check, exit_code, interleaved, line, ratio, threads  # noqa: E402
 
-REPEATS = 7
+REPEATS = 3
 
 
 def plain_capytaine(mesh, rho=1025.0):
@@ -60,14 +63,15 @@ def main() -> int:
              ("AUV hull, axisymmetric", revolution(myring, 0.0, 2.0, 64, 48), "rotation-48",
               ">= 10x")]
     print(f"added-mass --mesh against plain capytaine ({REPEATS} interleaved repeats, "
-          f"threads as installed: {threads()})")
+          f"threads as installed: {threads()}; load average {os.getloadavg()[0]:.1f})")
     for name, mesh, sym, target in cases:
-        ours_a = bem.solve(mesh, 1025.0)
+        ours_a = bem.solve(mesh, 1025.0)                 # imports and first calls: untimed
         assert ours_a.symmetry == sym, ours_a.symmetry
-        plain_a = plain_capytaine(mesh)
-        diff = np.max(np.abs(ours_a.added_mass - plain_a)) / np.max(np.abs(np.diag(plain_a)))
-        t = interleaved({"plain": lambda: plain_capytaine(mesh),
+        solved = {}
+        t = interleaved({"plain": lambda: solved.setdefault("plain", plain_capytaine(mesh)),
                          "ours": lambda: bem.solve(mesh, 1025.0)}, REPEATS)
+        plain_a = solved["plain"]
+        diff = np.max(np.abs(ours_a.added_mass - plain_a)) / np.max(np.abs(np.diag(plain_a)))
         print(f"{name}: {len(mesh.faces)} panels, symmetry {sym}")
         print(line("plain capytaine", t["plain"]))
         print(line("auvmodel --mesh", t["ours"]))

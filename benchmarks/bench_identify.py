@@ -2,8 +2,10 @@
 
 A 30-minute synthetic 6-DOF log at 50 Hz (90,000 grid samples; IMU 50 Hz, DVL 10 Hz, τ at
 20 Hz, with noise, :mod:`auvmodel.pipeline.experiments.synthetic`) is written as CSV, then
-read, resampled and identified — equation error and output error, every DOF — the path
-``auvmodel experiment trajectory`` takes.  Reported: wall time of each step and the peak
+read, resampled and identified — equation error and output error (with each 10-s window's
+initial velocity and each sensor clock's time offset estimated), every DOF — the path
+``auvmodel experiment trajectory`` takes; how many of the 18 true coefficients fall inside
+their 95 % intervals is printed.  Reported: wall time of each step and the peak
 Python memory of the identification (``tracemalloc``) and the process's peak RSS
 (``resource.getrusage``).  The baseline measured in the same run is the equation-error step
 alone; the target is identification within 10 minutes (prints MISSED and exits 1 otherwise).
@@ -56,13 +58,20 @@ def main() -> int:
     print(f"equation error alone: {t_ee:.2f} s")
     print(f"identification (EE + OE): {wall:.1f} s wall, peak traced memory "
           f"{peak / 1e6:.0f} MB, peak RSS {rss:.0f} MB; ratio to EE alone {wall / t_ee:.0f}x")
-    worst = 0.0
+    worst, inside = 0.0, 0
     for j, dof in enumerate(DOFS):
         r = ident.dofs[dof]
         for term, truth in (("inertia", sy.ROV.mass[j]), ("linear", sy.ROV.linear[j]),
                             ("quadratic", sy.ROV.quadratic[j])):
-            worst = max(worst, abs(getattr(r, term).value / truth - 1.0))
-    print(f"largest relative error of the 18 coefficients: {100 * worst:.2f} %")
+            c = getattr(r, term)
+            worst = max(worst, abs(c.value / truth - 1.0))
+            inside += c.ci95[0] <= truth <= c.ci95[1]
+    print(f"largest relative error of the 18 coefficients: {100 * worst:.2f} %; "
+          f"{inside} of 18 true values inside their 95 % intervals")
+    print(f"output error: {ident.n_windows} windows (initial velocities estimated); "
+          + "; ".join(f"offset {' '.join(o.channels)} {1e3 * o.value:.2f} +- "
+                      f"{1e3 * o.stderr:.2f} ms" for o in ident.offsets)
+          + " (truth: DVL u v w 5 ms, IMU 0)")
     if wall > TARGET_S:
         print(f"MISSED: identification took {wall:.0f} s > {TARGET_S:.0f} s")
         return 1

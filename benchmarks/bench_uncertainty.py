@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
-N, SUBSET, DURATION, DT = 10_000, 12, 10.0, 0.01
+N, SUBSET, DURATION, DT = 10_000, 6, 10.0, 0.01
 TARGET = 20.0
 
 

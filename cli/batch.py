@@ -11,7 +11,7 @@ from .common import EXIT_DRIFT, write_output
 
 @click.command("batch")
 @click.argument("inputs", nargs=-1, required=True, type=click.Path(exists=True))
-@click.option("--jobs", "jobs_n", type=int, default=1, show_default=True,
+@click.option("--jobs", "jobs_n", type=click.IntRange(min=1), default=1, show_default=True,
               help="Worker processes.")
 @click.option("--outdir", default="batch-out", show_default=True,
               type=click.Path(file_okay=False), help="One sub-folder per manifest.")
@@ -19,7 +19,8 @@ from .common import EXIT_DRIFT, write_output
               help="Submit the jobs to this dask.distributed scheduler (extra dist).")
 @click.option("--json", "json_path", type=click.Path(dir_okay=False), help="JSON summary.")
 @click.option("--junit", type=click.Path(dir_okay=False), help="JUnit XML for CI servers.")
-def batch(inputs, jobs_n, outdir, scheduler, json_path, junit):
+@click.option("-q", "--quiet", is_flag=True, help="No progress lines on stderr.")
+def batch(inputs, jobs_n, outdir, scheduler, json_path, junit, quiet):
     """Build many manifests (files, or folders searched for *.yaml manifests).
 
     Goes on past failing jobs and groups the failures; exit 1 when a job failed, 3 when a
@@ -35,9 +36,14 @@ def batch(inputs, jobs_n, outdir, scheduler, json_path, junit):
                 {"manifest": str(m), "outdir": str(Path(outdir) / f"{i:03d}-{m.stem}")})
             for i, m in enumerate(manifests)]
 
+    from auvmodel.cli.progress import reporter
+    from auvmodel.pipeline.core.progress import Task
+    tracker = Task(reporter(quiet), f"batch: {len(jobs)} jobs", total=len(jobs))
+
     def progress(done, total, result):
-        click.echo(f"[{done}/{total}] {result.name}: {result.status}", err=True)
+        tracker.advance(note=f"{result.name}: {result.status}")
     result = run_batch(jobs, jobs_n, progress, scheduler=scheduler)
+    tracker.finish(f"{len(jobs)} jobs ended")
     click.echo(result.summary_table(), err=True)
     if json_path:
         write_output(result.as_json(), json_path)
@@ -59,11 +65,24 @@ def _is_manifest(path: Path) -> bool:
 @click.argument("b", type=click.Path(exists=True, dir_okay=False))
 @click.option("--rtol", type=float, default=1e-9, show_default=True)
 @click.option("--atol", type=float, default=0.0, show_default=True)
-def diff(a, b, rtol, atol):
-    """Compare two specs number by number, ignoring provenance; exit 4 on drift."""
+@click.option("--json", "as_json", is_flag=True, help="The differences as JSON (for scripts).")
+@click.option("--yaml", "as_yaml", is_flag=True, help="The differences as YAML (for scripts).")
+def diff(a, b, rtol, atol, as_json, as_yaml):
+    """Compare two specs number by number, ignoring provenance; exit 4 on drift.
+
+    Prints one line per difference (DRIFT beyond the tolerance, ok within); --json or
+    --yaml give the same as data."""
     from auvmodel.pipeline.core import spec as specs
     from auvmodel.pipeline.core.diff import diff_specs
+    if as_json and as_yaml:
+        raise click.UsageError("give --json or --yaml, not both")
     result = diff_specs(specs.load(a), specs.load(b), rtol, atol)
-    click.echo(specs.dump_plain(result.as_block()), nl=False)
+    if as_json:
+        import json
+        click.echo(json.dumps(result.as_dict(), indent=2, default=str))
+    elif as_yaml:
+        click.echo(specs.dump_plain(result.as_dict()), nl=False)
+    else:
+        click.echo(result.as_text(), nl=False)
     if result.drift:
         sys.exit(EXIT_DRIFT)

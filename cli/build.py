@@ -16,11 +16,13 @@ from .common import EXIT_GATE_FAILED, command_line
               help="Print the manifest's keys (section, type, default, unit) and exit.")
 @click.option("--force-exports", is_flag=True,
               help="Write the exports even when a quality gate fails (the report says so).")
-def build(manifest, outdir, show_schema, force_exports):
+@click.option("-q", "--quiet", is_flag=True, help="No progress lines on stderr.")
+def build(manifest, outdir, show_schema, force_exports, quiet):
     """Every stage from a vehicle manifest: spec, plots, exports and a report.
 
     Exit 3 when a quality gate of the manifest fails; the exports are then not written
-    (unless --force-exports).  `--schema` prints every key a manifest may hold; any other
+    (unless --force-exports).  OUTDIR is replaced as one set, wholly old or wholly new even
+    if the build is killed; files in it that build did not write are carried over.  `--schema` prints every key a manifest may hold; any other
     key is refused with its line.
     """
     if show_schema:
@@ -29,8 +31,9 @@ def build(manifest, outdir, show_schema, force_exports):
         return
     if manifest is None:
         raise click.UsageError("give a MANIFEST (or --schema for the keys it may hold)")
+    from auvmodel.cli.progress import reporter
     from auvmodel.pipeline.build.build import build as run
-    result = run(manifest, outdir, command_line(), force_exports)
+    result = run(manifest, outdir, command_line(), force_exports, progress=reporter(quiet))
     for path in (result.spec_path, result.report_path, *result.files):
         click.echo(f"wrote {path}", err=True)
     for g in result.gates:

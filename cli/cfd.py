@@ -3,7 +3,8 @@ from __future__ import annotations
 
 import click
 
-from .common import EXIT_GATE_FAILED, write_output
+from .common import DOFS, EXIT_GATE_FAILED, write_output
+from .plausibility import plausibility_options
 
 
 @click.group("cfd")
@@ -94,6 +95,7 @@ def sweep(table, parameter, quantities, order, goal, tie_tolerance, change, base
 
 
 @cfd.command("pmm")
+@plausibility_options(negative=True)
 @click.argument("histories", nargs=-1, required=True, type=click.Path(dir_okay=False))
 @click.option("--motion", required=True,
               type=click.Choice(["surge", "sway", "heave", "roll", "pitch", "yaw"]),
@@ -117,18 +119,33 @@ def sweep(table, parameter, quantities, order, goal, tie_tolerance, change, base
 @click.option("--into", "into", type=click.Path(dir_okay=False),
               help="Also write the diagonal terms into this spec as damping and added-mass "
                    "sources (owner `cfd pmm`), merged like any other source.")
+@click.option("--force-column", "force_columns", multiple=True, metavar="DOF=COLUMN",
+              help="The force or moment column of a DOF (name or part of it), when its name "
+                   "does not say (default: every force column named for a DOF). Repeatable.")
+@click.option("--motion-column", metavar="COLUMN",
+              help="The motion column (default: x, y, z, phi, theta or psi of --motion).")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False), help="YAML output.")
 def pmm(histories, motion, amplitude, frequency, frequency_unit, trim, body_mass, restoring,
-        rho, length, speed, nondim, into, out):
+        rho, length, speed, nondim, into, force_columns, motion_column, out):
     """Added mass and damping from forced harmonic motion: F = F0 + Fs sin wt + Fc cos wt."""
     from auvmodel.pipeline.cfd.pmm import pmm_analysis
 
     def one_or_many(values):
         return None if not values else (values[0] if len(values) == 1 else list(values))
+    forces = None
+    if force_columns:
+        forces = {}
+        for item in force_columns:
+            dof, sep, column = item.partition("=")
+            if not sep or not column or dof not in DOFS:
+                raise click.BadParameter(f"{item!r}: expected DOF=COLUMN with DOF one of "
+                                         f"{', '.join(DOFS)}", param_hint="--force-column")
+            forces[dof] = column
     result = pmm_analysis(list(histories), motion=motion, amplitude=one_or_many(amplitude),
                           frequency=one_or_many(frequency), frequency_unit=frequency_unit,
                           trim=trim, body_mass=body_mass, restoring_stiffness=restoring,
-                          rho=rho, length=length, speed=speed, nondim=nondim)
+                          rho=rho, length=length, speed=speed, nondim=nondim,
+                          forces=forces, motion_column=motion_column)
     if into:
         from auvmodel.pipeline.core import spec as specs
         from auvmodel.pipeline.stages.cfd_pmm import put_pmm_sources
@@ -140,6 +157,7 @@ def pmm(histories, motion, amplitude, frequency, frequency_unit, trim, body_mass
 
 
 @cfd.command("steady")
+@plausibility_options()           # coupling terms only: either sign is physical
 @click.argument("table", type=click.Path(dir_okay=False))
 @click.option("--force", required=True, help="The force or moment column.")
 @click.option("--term", "terms", multiple=True, required=True,

@@ -3,10 +3,12 @@ from __future__ import annotations
 
 import click
 
-from .common import DOF_CHOICE, command_line, write_output
+from .common import DOF_CHOICE, command_line
+from .aliases import renamed
+from .output import SPEC_OUTPUT_HELP, emit, wants_file
 
 
-@click.command("compensate")
+@click.command("compensate", cls=renamed({"--model": "--source", "--limit": "--torque-limit"}))
 @click.argument("spec_path", metavar="[SPEC]", required=False,
                 type=click.Path(exists=True, dir_okay=False))
 @click.option("--dof", type=DOF_CHOICE, required=True, help="The DOF to compensate.")
@@ -18,19 +20,19 @@ from .common import DOF_CHOICE, command_line, write_output
               metavar="LOW HIGH", help="Operating range of the DOF's velocity [m/s | rad/s].")
 @click.option("--nominal-coeffs", nargs=2, type=float, metavar="LIN QUAD",
               help="Nominal damping (else the spec's merged nominal).")
-@click.option("--model", "model_name", metavar="NAME",
-              help="The spec's damping source the controller cancels with.")
+@click.option("--source", "model_name", metavar="NAME",
+              help="The spec's damping source whose fit the controller cancels with.")
 @click.option("--model-coeffs", nargs=2, type=float, metavar="LIN QUAD",
               help="The cancelling model's coefficients, linear then quadratic.")
-@click.option("--limit", "tau_max", type=float, metavar="TAU",
+@click.option("--torque-limit", "tau_max", type=float, metavar="TAU",
               help="Thruster limit of the DOF [N | N m]: checked, largest D_LA reported.")
 @click.option("--x0", type=float, default=0.0, show_default=True,
               help="Operating point of the linearisation shown side by side.")
 @click.option("--no-intervals", is_flag=True,
               help="Ignore the intervals of the spec's merged nominal.")
 @click.option("--warn-limits", is_flag=True, help="Warn instead of refusing beyond a limit.")
-@click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
-              help="Create or update this spec (its compensator block only).")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False, allow_dash=True),
+              help=SPEC_OUTPUT_HELP)
 def compensate(spec_path, dof, d_la, target_margin, speed_range, nominal_coeffs, model_name,
                model_coeffs, tau_max, x0, no_intervals, warn_limits, out):
     """Cancel a DOF's nonlinear damping and report the linear plant's uncertainty margin.
@@ -43,7 +45,7 @@ def compensate(spec_path, dof, d_la, target_margin, speed_range, nominal_coeffs,
     from auvmodel.pipeline.damping.report import compensator_report
 
     spec = specs.load(spec_path) if spec_path else None
-    if spec is None and out:
+    if spec is None and wants_file(out):
         spec = specs.read_spec_for_update(out)
     spec, result = run(spec, dof, speed_range, d_la, target_margin, nominal_coeffs, model_name,
                        model_coeffs, tau_max, x0, not warn_limits, command_line(),
@@ -52,5 +54,4 @@ def compensate(spec_path, dof, d_la, target_margin, speed_range, nominal_coeffs,
         import warnings
         for v in result.limits.violations:
             warnings.warn(f"{dof}: {v}")
-    write_output(specs.dump(spec), out)
-    click.echo(compensator_report(result), err=True, nl=False)
+    emit(specs.dump(spec), compensator_report(result), out)

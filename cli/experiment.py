@@ -3,7 +3,11 @@ from __future__ import annotations
 
 import click
 
-from .common import command_line, parse_added_mass, write_output
+from .common import command_line, parse_added_mass
+from .log_options import command_options, log_options
+from .aliases import renamed
+from .output import emit, wants_file
+from .plausibility import plausibility_options
 
 
 @click.group("experiment")
@@ -11,7 +15,8 @@ def experiment():
     """Experiment sources: pool runs, free-decay tests, free-running logs."""
 
 
-@experiment.command("pool")
+@experiment.command("pool", cls=renamed({"--rho": "--input-rho"}))
+@plausibility_options()       # NNLS fits: a damping term is never negative
 @click.argument("log", type=click.Path(dir_okay=False))
 @click.option("--thrust-table", type=click.Path(dir_okay=False),
               help="Bollard-thrust table for runs logged with a command.")
@@ -29,9 +34,11 @@ def experiment():
 @click.option("--model", type=click.Choice(["both", "linear", "quadratic", "auto"]),
               default="both", show_default=True)
 @click.option("--source", default="pool", show_default=True, help="Name of the source.")
-@click.option("--rho", type=float, help="Density of the pool water [kg/m^3].")
-@click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
-              help="Create or update this spec (its experiment sources only).")
+@click.option("--input-rho", "rho", type=float,
+              help="Density of the pool's water [kg/m^3] (the source's; scaled to the spec's).")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False, allow_dash=True),
+              help="Write the spec to this file (its experiment sources only), '-' for "
+                   "stdout.  Without -o only the report is printed.")
 @click.option("--plot", type=click.Path(dir_okay=False),
               help="PNG of thrust against speed with the fits (extra plot).")
 @click.option("-q", "--quiet", is_flag=True, help="No report on stderr.")
@@ -42,7 +49,7 @@ def pool(log, thrust_table, deduction, transient, inertia, tether_quadratic, thr
     from auvmodel.pipeline.stages.experiment_pool import experiment_pool
     from auvmodel.pipeline.damping.report import damping_report
 
-    spec = specs.read_spec_for_update(out) if out else None
+    spec = specs.read_spec_for_update(out) if wants_file(out) else None
     spec, results = experiment_pool(log, thrust_table, spec, command_line(), source, model,
                                     deduction, transient, parse_added_mass(inertia),
                                     tether_quadratic, thrust_sigma / 100, rho=rho)
@@ -50,12 +57,11 @@ def pool(log, thrust_table, deduction, transient, inertia, tether_quadratic, thr
     if plot:
         from auvmodel.pipeline.damping.plot import plot_damping
         plot_damping(spec, plot, dofs)
-    write_output(specs.dump(spec), out)
-    if not quiet:
-        click.echo(damping_report(spec, dofs), err=True, nl=False)
+    emit(specs.dump(spec), damping_report(spec, dofs), out, quiet)
 
 
 @experiment.command("decay")
+@plausibility_options(negative=True)
 @click.argument("tracks", nargs=-1, type=click.Path(dir_okay=False))
 @click.option("--setup", "setup_path", required=True, type=click.Path(dir_okay=False),
               help="The rig file (auvmodel_decay_setup: 1).")
@@ -72,8 +78,9 @@ def pool(log, thrust_table, deduction, transient, inertia, tether_quadratic, thr
 @click.option("--source", default="decay", show_default=True, help="Name of the experiment.")
 @click.option("--plot", type=click.Path(dir_okay=False),
               help="PNG of the tracked angle and the fitted decay (extra plot).")
-@click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
-              help="Create or update this spec (its added-mass experiments only).")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False, allow_dash=True),
+              help="Write the spec to this file (its added-mass experiments only), "
+                   "'-' for stdout.  Without -o only the report is printed.")
 def decay(tracks, setup_path, ratio, rho_full, select, coupling, damping, source, plot, out):
     """Added mass and damping from free-decay tracks of a pendulum or torsion rig."""
     import yaml
@@ -81,42 +88,53 @@ def decay(tracks, setup_path, ratio, rho_full, select, coupling, damping, source
     from auvmodel.pipeline.core import spec as specs
     from auvmodel.pipeline.stages.experiment_decay import experiment_decay
 
-    spec = specs.read_spec_for_update(out) if out else None
+    spec = specs.read_spec_for_update(out) if wants_file(out) else None
     spec, analysis = experiment_decay(list(tracks), setup_path, spec, command_line(), source,
                                       ratio, rho_full, select, coupling, damping)
     if plot:
         from auvmodel.pipeline.damping.plot import plot_decay
         plot_decay(analysis.runs, plot)
-    write_output(specs.dump(spec), out)
     block = spec["added_mass"]["experiments"][source]
     summary = {k: block[k] for k in ("dof", "added_mass", "damping_linear",
                                      "damping_quadratic", "period", "zeta") if k in block}
     if "scaled" in block:
         summary["scaled"] = block["scaled"]
-    click.echo(yaml.safe_dump(summary, sort_keys=False), err=True, nl=False)
+    emit(specs.dump(spec), yaml.safe_dump(summary, sort_keys=False), out)
 
 
 @experiment.command("trajectory")
-@click.argument("logs", nargs=-1, required=True, type=click.Path(dir_okay=False))
+@click.argument("logs", nargs=-1, required=True, type=click.Path())
 @click.option("--source", default="trajectory", show_default=True, help="Name of the source.")
 @click.option("--format", "fmt", help="Format of the logs (see `auvmodel formats`).")
+@click.option("--topic", "topics", multiple=True, metavar="ROLE=NAME",
+              help="Bag topic or telemetry message of a role (repeatable), e.g. "
+                   "odometry=/rov/odom, command:thr1=/thr1/cmd_thrust, velocity=ODOMETRY.")
 @click.option("--rate", type=float, help="Grid rate [Hz] (default: fastest velocity channel).")
 @click.option("--start", type=float, help="Use the logs from this time [s, from their start].")
 @click.option("--stop", type=float, help="Use the logs up to this time [s].")
 @click.option("--window", type=float, default=0.5, show_default=True,
               help="Savitzky-Golay window (order 3) for the derivatives [s].")
-@click.option("--oe-window", type=float, default=60.0, show_default=True,
-              help="Output-error simulation windows [s], each from the logged state.")
+@click.option("--oe-window", type=float, default=10.0, show_default=True,
+              help="Output-error simulation windows [s], each with its initial velocity "
+                   "estimated.")
 @click.option("--equation-error-only", is_flag=True, help="Skip the output-error step.")
+@log_options(allow_auto_offset=True)
+@click.option("--thrusters", "thrusters_spec", type=click.Path(dir_okay=False),
+              help="Spec whose actuators block turns logged commands into tau (default: "
+                   "the -o spec).")
+@click.option("--no-restoring", is_flag=True,
+              help="Do not fit W - B, W GM_T, W GM_L (taken as 0).")
 @click.option("--max-relative", type=float, default=0.5, show_default=True,
               help="Refuse a coefficient whose 95 % half-width exceeds this x |value|.")
 @click.option("--dof", "dofs", multiple=True, type=click.Choice(
     ["surge", "sway", "heave", "roll", "pitch", "yaw"]), help="Identify only these DOFs.")
 @click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
-              help="Create or update this spec (its experiment sources only).")
+              help="Write the spec to this file (its experiment sources only), '-' for "
+                   "stdout.  Without -o only the report is printed.")
 @click.option("-q", "--quiet", is_flag=True, help="No report on stderr.")
-def trajectory(logs, source, fmt, rate, start, stop, window, oe_window, equation_error_only,
-               max_relative, dofs, out, quiet):
+def trajectory(logs, source, fmt, topics, rate, start, stop, window, oe_window,
+               equation_error_only, segments, time_offset, command_map, pwm, thrusters_spec,
+               no_restoring, max_relative, dofs, out, quiet):
     """M_ii, D_L and D_Q with 95 % intervals from free-running logs (time, nu, tau)."""
     from auvmodel.pipeline.core import spec as specs
     from auvmodel.pipeline.experiments.identification import IdentifyOptions
@@ -125,11 +143,13 @@ def trajectory(logs, source, fmt, rate, start, stop, window, oe_window, equation
 
     ident = IdentifyOptions(window=window, oe_window=oe_window,
                             output_error=not equation_error_only, max_relative=max_relative,
-                            dofs=tuple(dofs) or None)
+                            dofs=tuple(dofs) or None, restoring=not no_restoring)
     opts = TrajectoryOptions(source=source, format=fmt, rate=rate, start=start, stop=stop,
-                             identify=ident)
-    spec = specs.read_spec_for_update(out) if out else None
-    spec, result = experiment_trajectory(list(logs), spec, command_line(), opts)
-    write_output(specs.dump(spec), out)
-    if not quiet:
-        click.echo(identification_report(result), err=True, nl=False)
+                             identify=ident, topics=tuple(topics) or None,
+                             time_offset=time_offset, segments=segments,
+                             commands=command_options(command_map, pwm))
+    spec = specs.read_spec_for_update(out) if wants_file(out) else None
+    thrusters = specs.load(thrusters_spec) if thrusters_spec else None
+    spec, result = experiment_trajectory(list(logs), spec, command_line(), opts,
+                                         thrusters_from=thrusters)
+    emit(specs.dump(spec), identification_report(result), out, quiet)

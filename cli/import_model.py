@@ -3,13 +3,17 @@ from __future__ import annotations
 
 import click
 
-from .common import command_line, write_output
+from .common import command_line
+from .output import emit, wants_file
+from .plausibility import plausibility_options
 
 
 @click.command("import")
+@plausibility_options()
 @click.argument("file", type=click.Path(exists=True, dir_okay=False))
-@click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
-              help="Create or update this spec (owner `import`); else the YAML to stdout.")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False, allow_dash=True),
+              help="Write the spec to this file (owner `import`), '-' for stdout; "
+                   "without -o only the report is printed.")
 @click.option("--format", "format_", metavar="NAME",
               help="gz-sdf, uuv-xacro, uuv-params, mss-mat or model-json (default: "
                    "detected).")
@@ -50,10 +54,9 @@ def import_model(file, out, format_, mass_properties, mass, cg, inertia, volume,
     if neutrally_buoyant:
         given["neutrally_buoyant"] = True
     mp = dataclasses.replace(mp, **given)
-    spec = specs.read_spec_for_update(out) if out else None
+    spec = specs.read_spec_for_update(out) if wants_file(out) else None
     spec, report = run(file, spec, command_line(), format=format_, mass_properties=mp,
                        source=source, legacy_quadratic=legacy_quadratic, namespace=namespace)
-    click.echo(f"read {report.path} as {report.format}", err=True)
-    for x in report.not_found:
-        click.echo(f"not found: {x}", err=True)
-    write_output(specs.dump(spec), out)
+    lines = [f"read {report.path} as {report.format}"] + [
+        f"not found: {x}" for x in report.not_found]
+    emit(specs.dump(spec), "\n".join(lines) + "\n", out)

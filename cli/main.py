@@ -60,11 +60,13 @@ class LazyGroup(click.Group):
         if name not in COMMANDS:
             return None
         module, attr, _ = COMMANDS[name]
-        return getattr(importlib.import_module(module), attr)
+        from .common import guard_outputs            # the output rule, checked before it runs
+        return guard_outputs(getattr(importlib.import_module(module), attr))
 
     def invoke(self, ctx):
         from .common import error_boundary          # the one error boundary of every command
-        with error_boundary():
+        args = [*getattr(ctx, "_protected_args", ()), *ctx.args]
+        with error_boundary(next((a for a in args if not a.startswith("-")), None)):
             return super().invoke(ctx)
 
     def format_commands(self, ctx, formatter):

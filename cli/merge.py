@@ -16,8 +16,9 @@ from .common import DOF_CHOICE, command_line, parse_weights, write_output
 @click.option("--floor", "floor_percent", type=click.FloatRange(min=0), metavar="PCT",
               help="Least 95 % uncertainty of a source's force in the disagreement test "
                    "(default 5).")
-@click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
-              help="Write the merged spec here (may be SPEC itself).")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False, allow_dash=True),
+              help="Write the merged spec here (may be SPEC itself; '-' for stdout). "
+                   "Without -o only the report is printed.")
 @click.option("-q", "--quiet", is_flag=True, help="No report on stderr.")
 def merge(spec_path, dof, weights, method, floor_percent, out, quiet):
     """Re-merge the damping sources of SPEC (nominal = weighted mean, margins = spread)."""
@@ -27,6 +28,5 @@ def merge(spec_path, dof, weights, method, floor_percent, out, quiet):
 
     spec = merge_spec(specs.load(spec_path), list(dof) or None, parse_weights(weights),
                       command_line(), method, floor_percent)
-    write_output(specs.dump(spec), out)
-    if not quiet:
-        click.echo(damping_report(spec, list(dof) or None), err=True, nl=False)
+    from .output import emit
+    emit(specs.dump(spec), damping_report(spec, list(dof) or None), out, quiet)

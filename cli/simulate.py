@@ -34,20 +34,32 @@ from .common import DOFS, parse_added_mass, parse_pairs, write_output
                    "saturation or lag).")
 @click.option("--added-mass", multiple=True, metavar="DOF=VALUE",
               help="Diagonal added mass when the spec has none.")
-@click.option("-o", "--output", "out", type=click.Path(dir_okay=False), help="CSV output.")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
+              help="Write the time series as CSV to this file.")
+@click.option("--csv", "csv_out", metavar="FILE|-", type=click.Path(dir_okay=False,
+              allow_dash=True),
+              help="The time series as CSV: to FILE, or to stdout with '-' (the report then "
+                   "goes to stderr).")
 @click.option("--report", type=click.Path(dir_okay=False),
-              help="With --mission: the metrics as YAML (else on stderr).")
+              help="Write the report (YAML) to this file instead of stdout.")
 @click.option("--plot", type=click.Path(dir_okay=False), help="PNG of the responses or paths.")
 def simulate(spec_paths, thrust, schedule, duration, dt, compare, mission, current,
-             surge_thrust, lookahead, yaw_limit, ideal_thrusters, added_mass, out, report,
-             plot):
+             surge_thrust, lookahead, yaw_limit, ideal_thrusters, added_mass, out, csv_out,
+             report, plot):
     """Integrate the nonlinear model: step responses from rest, or a waypoint mission.
 
-    Without --mission: one SPEC under constant (--thrust) or scheduled thrust.  With
-    --mission: every SPEC through the same waypoints; cross-track error, time, energy.
-    A spec with thrusters (actuators block) gets tau through its thrusters: allocation,
-    saturation, lags.
+    Without --mission: one SPEC under constant (--thrust) or scheduled thrust; the attitude
+    is integrated as a quaternion (exact through pitch +-90 deg, where the report says that
+    phi and psi are not unique).  With --mission: every SPEC through the same waypoints;
+    cross-track error, time, energy.  A spec with thrusters (actuators block) gets tau
+    through its thrusters: allocation, saturation, lags.
+
+    Output: the report (YAML) on stdout, or in --report FILE; the time series only with
+    -o FILE or --csv FILE (--csv - puts it on stdout and the report on stderr).
     """
+    if out and csv_out:
+        raise click.UsageError("give the CSV once: -o FILE or --csv FILE|-")
+    csv_target = csv_out or out
     from auvmodel.pipeline.core import spec as specs
     from auvmodel.pipeline.vehicle.plant import vehicle_from_spec
     from auvmodel.pipeline.stages.thrusters import actuator_chain, yaw_limit_default
@@ -68,12 +80,7 @@ def simulate(spec_paths, thrust, schedule, duration, dt, compare, mission, curre
                              actuators={p: c for p, c in chains.items() if c is not None})
         if plot:
             plot_mission(result, plot)
-        write_output(result.csv_text(), out)
-        text = specs.dump_plain(result.as_block())
-        if report:
-            write_output(text, report)
-        else:
-            click.echo(text, err=True, nl=False)
+        _emit(result.csv_text(), specs.dump_plain(result.as_block()), csv_target, report)
         return
     if len(spec_paths) != 1:
         raise click.UsageError("give one SPEC (several only with --mission)")
@@ -84,4 +91,17 @@ def simulate(spec_paths, thrust, schedule, duration, dt, compare, mission, curre
     v = vehicle_from_spec(spec, extra)
     thrusts = parse_pairs(thrust, "--thrust", "DOF=TAU", DOFS)
     chain = None if ideal_thrusters else actuator_chain(spec)
-    write_output(run_simulation(v, thrusts, schedule, duration, dt, compare, plot, chain), out)
+    result = run_simulation(v, thrusts, schedule, duration, dt, compare, plot, chain)
+    _emit(result.csv_text(), specs.dump_plain(result.report()), csv_target, report)
+
+
+def _emit(csv_text: str, report_text: str, csv_target: str | None, report: str | None):
+    """stdout carries one thing: the report, unless ``--csv -`` asks for the CSV there."""
+    if csv_target == "-":
+        click.echo(csv_text, nl=False)
+    elif csv_target:
+        write_output(csv_text, csv_target)
+    if report:
+        write_output(report_text, report)
+    else:
+        click.echo(report_text, nl=False, err=(csv_target == "-"))

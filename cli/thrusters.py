@@ -5,6 +5,7 @@ import sys
 
 import click
 
+from .output import emit, wants_file
 from .common import (DOF_CHOICE, DOFS, EXIT_GATE_FAILED, command_line, parse_pairs,
                      write_output)
 
@@ -15,8 +16,9 @@ from .common import (DOF_CHOICE, DOFS, EXIT_GATE_FAILED, command_line, parse_pai
 @click.option("--layout", type=click.Path(exists=True, dir_okay=False),
               help="Thruster layout YAML (positions, directions, thrust curves, limits) to "
                    "write into the spec's actuators block.")
-@click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
-              help="With --layout: create or update this spec (its actuators block only).")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False, allow_dash=True),
+              help="With --layout: write the spec to this file (its actuators block "
+                   "only), '-' for stdout.  The report is printed either way.")
 @click.option("--report", type=click.Path(dir_okay=False),
               help="The analysis (T, rank, attainable wrench, speed envelope) as YAML.")
 @click.option("--plot", type=click.Path(dir_okay=False),
@@ -39,20 +41,18 @@ def thrusters(spec_path, layout, out, report, plot, pair, require_dof, require_s
     from auvmodel.pipeline.stages.thrusters_report import (analysis_block, plot as draw,
                                                            report_text, run_thrusters)
     spec = specs.load(spec_path) if spec_path else None
-    if spec is None and out:
+    if spec is None and wants_file(out):
         spec = specs.read_spec_for_update(out)
     speeds = parse_pairs(require_speed, "--require-speed", "DOF=SPEED", DOFS)
     spec, analysis, gates = run_thrusters(spec, layout, command_line(), require_dof, speeds)
-    if layout:
-        write_output(specs.dump(spec), out)
     if report:
         write_output(specs.dump_plain(analysis_block(analysis)), report)
     if plot:
         draw(analysis, tuple(pair), plot)
         click.echo(f"wrote {plot}", err=True)
-    click.echo(report_text(analysis), err=True, nl=False)
-    for g in gates:
-        click.echo(f"gate {'pass' if g['passed'] else 'FAIL'}: {g['name']}: {g['detail']}",
-                   err=True)
+    text = report_text(analysis) + "".join(
+        f"gate {'pass' if g['passed'] else 'FAIL'}: {g['name']}: {g['detail']}\n" for g in gates)
+    # the spec changes only with a layout; without one -o has nothing to write
+    emit(specs.dump(spec), text, out if layout else None)
     if not all(g["passed"] for g in gates):
         sys.exit(EXIT_GATE_FAILED)

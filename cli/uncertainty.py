@@ -3,7 +3,8 @@ from __future__ import annotations
 
 import click
 
-from .common import DOFS, parse_pairs, write_output
+from .common import DOFS, parse_pairs
+from .output import emit
 
 
 @click.command("uncertainty")
@@ -36,13 +37,15 @@ from .common import DOFS, parse_pairs, write_output
               help="Run the sample chunks on this dask.distributed scheduler (extra dist).")
 @click.option("--format", "fmt", type=click.Choice(["yaml", "json"]), default="yaml",
               show_default=True)
-@click.option("-o", "--output", "out", type=click.Path(dir_okay=False),
-              help="Write the study here (else stdout).")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False, allow_dash=True),
+              help="Write the study (YAML or JSON) here ('-': stdout); without -o the text "
+                   "report is printed.")
 @click.option("--plots", metavar="PREFIX",
               help="Write PREFIX_responses.png, PREFIX_bode.png and PREFIX_tornado.png.")
+@click.option("-q", "--quiet", is_flag=True, help="No progress lines on stderr.")
 def uncertainty(spec_path, samples, design, seed, no_corners, steps, duration, dt, pid, nu0,
                 sensitivity, measure_next, added_mass, no_compensator, scheduler, fmt, out,
-                plots):
+                plots, quiet):
     """Sample every interval of SPEC: response envelopes, Bode bands, loop margins and
     the sensitivity of each output to each interval."""
     from auvmodel.pipeline.core import spec as specs
@@ -58,7 +61,9 @@ def uncertainty(spec_path, samples, design, seed, no_corners, steps, duration, d
                               parse_pairs(steps, "--step", "DOF=TAU", DOFS), gains,
                               tuple(nu0) if nu0 else (0.0,) * 6, sensitivity, measure_next,
                               added_mass, not no_compensator, scheduler)
-    doc, res = run(specs.load(spec_path), opts)
+    from dataclasses import replace
+    from auvmodel.cli.progress import reporter
+    doc, res = run(specs.load(spec_path), replace(opts, progress=reporter(quiet)))
     if plots:
         for f in write_plots(res, plots):
             click.echo(f"wrote {f}", err=True)
@@ -67,5 +72,4 @@ def uncertainty(spec_path, samples, design, seed, no_corners, steps, duration, d
         text = json.dumps(specs.plain(doc), indent=1, allow_nan=True) + "\n"
     else:
         text = specs.dump_plain(doc)
-    write_output(text, out)
-    click.echo(text_report(doc), err=True, nl=False)
+    emit(text, text_report(doc), out)

@@ -34,6 +34,7 @@ from typing import Literal, Mapping
 
 from . import schema
 from .errors import ParseError
+from .plausibility import check_density
 from .records import ROTATIONAL
 from .registry import register_format
 from .units import lookup
@@ -165,6 +166,7 @@ def read_decay_setup(path: str | Path) -> DecaySetup:
         raise doc.error("'fluid' needs 'rho' [kg/m^3]", "fluid",
                         hint="the density is never assumed (fresh water ≈ 998, sea ≈ 1025)")
     rho = _value(doc, fluid["rho"], ("fluid", "rho"), "density")
+    check_density(rho, "fluid.rho", doc.path, doc.line("fluid", "rho"))
     frame_rate = schema.number(doc, data["frame_rate"], "frame_rate", positive=True)
     dims = {"length": "length", "cg_from_pivot": "length", "cb_from_pivot": "length",
             "mass": "mass"}

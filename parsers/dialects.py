@@ -6,7 +6,7 @@ numbers, units and lines is shared (``table.py``).  Format facts: shared referen
 """
 from __future__ import annotations
 
-import csv
+import math
 import re
 from functools import partial
 from pathlib import Path
@@ -15,14 +15,14 @@ from .errors import ParseError
 from .records import ReportEntry, ReportTable, Table, XKind
 from .registry import register_format
 from .table import HeaderLayout, UnitsOption, parse_number, read_numeric_table, split_unit
-from .textfile import decode, first_content, head_lines, read_bytes, sniff_sep
+from .textfile import decode, first_content, head_lines, read_bytes, sniff_sep, split_line
 from .units import lookup
 
 _QUOTED = re.compile(r'"((?:[^"]|"")*)"')
 
 
 def _csv_fields(line: str, sep: str = ",") -> list[str]:
-    return next(csv.reader([line], delimiter=sep, skipinitialspace=True), [])
+    return split_line(line, sep, skipinitialspace=True)
 
 
 def _is_numeric_row(line: str, sep: str) -> bool:
@@ -115,6 +115,10 @@ def read_report_table(path: str | Path, units: UnitsOption = None) -> ReportTabl
         except ValueError:
             raise ParseError(f"'{fields[1]}' is not a number", path, lineno, text=line,
                              hint="fix or delete the row") from None
+        if not math.isfinite(value):
+            raise ParseError(f"report '{fields[0][:40]}' is {fields[1][:20]}: the run diverged "
+                             "or the export is damaged", path, lineno, text=line,
+                             hint="re-run it, or leave the run out of the sweep")
         unit_text = fields[2] if len(fields) == 3 and fields[2] else None
         unit = lookup(unit_text) if unit_text else lookup("-")
         entries.append(ReportEntry(fields[0], value, unit_text, unit, lineno))

@@ -8,14 +8,60 @@ across process boundaries (batch runs use process pools).
 """
 from __future__ import annotations
 
+import os
 from pathlib import Path
+
+#: The most of a file's line a message quotes: a short, printable excerpt, never a whole
+#: line of an arbitrary file (which may be binary, huge, or hold secrets).
+EXCERPT_CHARS = 80
+_SYSTEM_ROOTS = ("/proc", "/sys")
+
+
+def is_system_path(path: str | Path) -> bool:
+    """Whether a path is (or resolves to) a kernel pseudo-file under /proc or /sys."""
+    try:
+        real = os.path.realpath(path)
+    except (OSError, ValueError):
+        real = str(path)
+    return any(p == root or p.startswith(root + "/")
+               for p in (os.path.abspath(str(path)), real) for root in _SYSTEM_ROOTS)
+
+
+def excerpt(text: str, limit: int = EXCERPT_CHARS) -> str:
+    """At most ``limit`` printable characters of ``text``: control characters (terminal
+    escapes, NULs) shown as ``\\xNN``, the rest cut with an ellipsis."""
+    text = text.rstrip("\r\n")
+    out, used = [], 0
+    for k, ch in enumerate(text):
+        piece = ch if ch.isprintable() or ch == "\t" else f"\\x{ord(ch) & 0xff:02x}"
+        if used + len(piece) > limit:
+            return "".join(out) + " ..."
+        out.append(piece)
+        used += len(piece)
+    return "".join(out)
+
+
+def _printable(text: str) -> str:
+    """``text`` with control characters (a NUL or a terminal escape quoted from a file)
+    shown as ``\\xNN``; newlines and tabs kept."""
+    if text.isprintable():
+        return text
+    return "".join(ch if ch.isprintable() or ch in "\n\t" else f"\\x{ord(ch) & 0xff:02x}"
+                   for ch in text)
 
 
 class AuvModelError(Exception):
-    """Base of every bad-input error: ``path:line: what is wrong; what to do``."""
+    """Base of every bad-input error: ``path:line: what is wrong; what to do``.
+
+    ``text`` (the offending line) is kept as a short printable excerpt, and dropped for a
+    file under /proc or /sys.
+    """
 
     def __init__(self, message: str, path: str | Path | None = None, line: int | None = None,
                  text: str | None = None, hint: str | None = None):
+        if text is not None:
+            text = None if path is not None and is_system_path(path) else excerpt(str(text))
+        message = _printable(str(message))
         super().__init__(message, path, line, text, hint)
         self.message = message
         self.path = None if path is None else str(path)

@@ -42,7 +42,10 @@ def split_fields(line: str, sep: str, n: int | None = None) -> list[str]:
         single = line.strip("\r\n").split(" ")
         return single if n is not None and len(single) == n else line.split()
     if '"' in line:
-        return next(csv.reader([line], delimiter=sep), [])
+        try:
+            return next(csv.reader([line], delimiter=sep), [])
+        except csv.Error:       # a field beyond csv's size limit: the caller names the line
+            pass
     return line.split(sep)
 
 

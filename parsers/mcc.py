@@ -114,8 +114,9 @@ def _is_number(tok: str) -> bool:
 
 def _value(tok: str, path: str, line: int, text: str) -> float:
     v = parse_number(tok)
-    if not math.isfinite(v):
-        raise ParseError(f"'{tok}' is not a finite number", path, line, text=text,
+    if not math.isfinite(v) or abs(v) > LARGEST:
+        raise ParseError(f"'{tok[:20]}' is not a finite number of a plausible size", path, line,
+                         text=text,
                          hint="the computation failed for this entry; re-run MCC or repair it")
     return v
 
@@ -160,12 +161,18 @@ def _block(rows, texts, path, text_of):
     return values, lines, np.ones((n, n), bool)
 
 
+LARGEST = 1e100     # |entry| above this is a damaged value (and overflows the matrix checks)
+MAX_DOF = 600       # 100 bodies: a larger index is a damaged row, not a matrix to allocate
+
+
 def _list(rows, path, text_of, n_dof):
     entries = {}
     for line, _, (ti, tj, tv) in rows:
-        i, j = int(ti), int(tj)
-        if min(i, j) < 1 or (n_dof and max(i, j) > n_dof):
-            raise ParseError(f"index ({i},{j}) is outside 1 ... {n_dof or '6N'}", path, line,
+        i, j = (int(t) if len(t) < 8 else MAX_DOF + 1 for t in (ti, tj))
+        if min(i, j) < 1 or max(i, j) > (n_dof or MAX_DOF):
+            raise ParseError(f"index ({ti[:12]},{tj[:12]}) is outside 1 ... "
+                             f"{n_dof or '6N (N <= 100)'}",
+                             path, line,
                              text=text_of(line), hint="indices are 1-based DOF numbers")
         if (i, j) in entries:
             raise ParseError(f"({i},{j}) is given twice (first at line {entries[(i, j)][1]})",

@@ -16,7 +16,6 @@ row keeps its 1-based file line.  The study itself (Celik et al. 2008) is the pi
 """
 from __future__ import annotations
 
-import csv
 import math
 import re
 from dataclasses import dataclass
@@ -24,7 +23,7 @@ from pathlib import Path
 
 from .errors import ParseError, UnitError
 from .registry import register_format
-from .textfile import first_content, numbered_lines, read_text
+from .textfile import first_content, numbered_lines, read_text, split_line
 from .units import Unit, lookup
 
 MARKERS = ("failed", "fail", "abnormal", "abnormal grid", "/", "nan", "-", "--", "n/a", "na",
@@ -99,7 +98,7 @@ def read_mesh_table(path: str | Path, *, quantity: str | None = None,
         raise ParseError("empty table", path, 1, hint="write a header line and one row per mesh")
     hline, htext = body[0]
     delim = _delimiter(htext)
-    parsed = [(n, next(csv.reader([t], delimiter=delim))) for n, t in body]
+    parsed = [(n, split_line(t, delim)) for n, t in body]
     cols = []
     for cell in parsed[0][1]:
         header = cell.strip()
@@ -136,6 +135,15 @@ def _row(path, line, fields, cols, i_h, i_n, i_q) -> MeshRow:
     hs = None if i_h is None else _num(path, line, fields, i_h, cols)
     ns = None if i_n is None else _num(path, line, fields, i_n, cols)
     q = _num(path, line, fields, i_q, cols)
+    for v, i, what in ((hs, i_h, "a mesh size"), (ns, i_n, "a cell count")):
+        if isinstance(v, float) and not (math.isfinite(v) and v > 0):
+            raise ParseError(f"column '{cols[i].name}': {v:g} is not {what} (a finite "
+                             "positive number)", path, line, text=",".join(fields),
+                             hint="repair the value, or leave it blank for a failed run")
+    if isinstance(q, float) and not math.isfinite(q):
+        raise ParseError(f"column '{cols[i_q].name}': {q:g} is not a result", path, line,
+                         text=",".join(fields),
+                         hint="repair the value, or leave it blank for a failed run")
     hv = None if hs is None or isinstance(hs, str) else hs * cols[i_h].unit.factor
     nv = None if ns is None or isinstance(ns, str) else ns
     if hv is None and nv is None and not isinstance(q, str):
@@ -221,7 +229,7 @@ def _sniff(lines: list[str]) -> float:
     if i < 0:
         return 0.0
     names = [_name_and_unit(f.strip())[0].lower()
-             for f in next(csv.reader([lines[i]], delimiter=_delimiter(lines[i])), [])]
+             for f in split_line(lines[i], _delimiter(lines[i]))]
     return 0.8 if len(names) >= 2 and any(n in _MESH_NAMES for n in names) else 0.0
 
 

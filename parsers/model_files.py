@@ -3,6 +3,7 @@ JSON (the ``SimulatorModel`` record and the XML formats: ``simulator_models.py``
 from __future__ import annotations
 
 import json
+import os
 
 import numpy as np
 
@@ -14,16 +15,63 @@ from .textfile import read_bytes, read_text
 
 # --- MSS MAT and auvmodel JSON ----------------------------------------------------------------
 
+def _loadmat_isolated(path: str) -> dict:
+    """``scipy.io.loadmat`` in a forked child: on a damaged file scipy's MAT reader can
+    crash the interpreter (SIGSEGV), which no exception handler survives.  The child sends
+    back the loaded variables, or the exception, pickled; a child that dies is a ParseError."""
+    import pickle
+
+    from scipy.io import loadmat
+    if not hasattr(os, "fork"):
+        return loadmat(path, squeeze_me=True, struct_as_record=False)
+    r, w = os.pipe()
+    pid = os.fork()
+    if pid == 0:                                    # the child: load, send, leave at once
+        try:
+            os.close(r)
+            null = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(null, 2)                        # a crash report is the parent's to give
+            try:
+                out = ("ok", loadmat(path, squeeze_me=True, struct_as_record=False))
+            except BaseException as exc:            # noqa: BLE001  (sent to the parent)
+                out = ("error", exc if isinstance(exc, (KeyError, MemoryError)) else
+                       ValueError(f"{type(exc).__name__}: {str(exc)[:80]}"))
+            data = pickle.dumps(out)
+            with os.fdopen(w, "wb") as fh:
+                fh.write(data)
+        finally:
+            os._exit(0)
+    os.close(w)
+    with os.fdopen(r, "rb") as fh:
+        data = fh.read()
+    os.waitpid(pid, 0)
+    if not data:
+        raise ParseError("not a readable MAT file (the MAT reader crashed on it)", path,
+                         hint="the file is damaged: re-export it from MATLAB")
+    kind, value = pickle.loads(data)
+    if kind == "error":
+        raise value
+    return value
+
+
 def read_mss_mat(path) -> SimulatorModel:
     """An MSS ``vessel`` struct (auvmodel's export, or wamit2vessel's: ``MA`` or the first
     frequency of ``A``, ω = 0), Fossen axes, positive matrices."""
-    from scipy.io import loadmat
     path = str(path)
     read_bytes(path)
     try:
-        v = loadmat(path, squeeze_me=True, struct_as_record=False)["vessel"]
-    except (KeyError, ValueError) as exc:
-        raise ParseError(f"no MSS vessel struct: {exc}", path) from None
+        v = _loadmat_isolated(path)["vessel"]
+    except ParseError:
+        raise
+    except KeyError:
+        raise ParseError("no MSS vessel struct", path,
+                         hint="the MAT file must hold a struct named 'vessel'") from None
+    except MemoryError:
+        raise ParseError("not a readable MAT file (it declares more data than fits in "
+                         "memory)", path, hint="re-export it from MATLAB") from None
+    except Exception as exc:    # scipy's MAT reader fails in many ways on a damaged file
+        raise ParseError(f"not a readable MAT file ({type(exc).__name__}: "
+                         f"{str(exc)[:80]})", path, hint="re-export it from MATLAB") from None
 
     def get(obj, name):
         x = getattr(obj, name, None)
@@ -63,6 +111,14 @@ def read_auvmodel_json(path) -> SimulatorModel:
         d = json.loads(read_text(path))
     except json.JSONDecodeError as exc:
         raise ParseError(f"not JSON: {exc.msg}", path, exc.lineno) from None
+    except ValueError as exc:       # an integer of thousands of digits, among others
+        raise ParseError(f"not JSON: {str(exc)[:80]}", path) from None
+    except RecursionError:
+        raise ParseError("not an auvmodel model: values nested too deeply", path,
+                         hint="re-export the model with auvmodel export --kind json") from None
+    if not isinstance(d, dict):
+        raise ParseError("not an auvmodel model: the JSON is not an object", path, 1,
+                         hint="re-export the model with auvmodel export --kind json")
     if d.get("format") != "auvmodel-fossen-model":
         raise ParseError("not an auvmodel model file (format: auvmodel-fossen-model)", path)
     arr = (lambda k: None if d.get(k) is None else np.asarray(d[k], float))

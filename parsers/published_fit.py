@@ -23,6 +23,7 @@ from pathlib import Path
 
 from . import schema
 from .errors import ParseError
+from .plausibility import check_density
 from .records import PublishedFit, PublishedFits
 from .registry import register_format
 from .table import parse_number
@@ -37,10 +38,10 @@ def _direction(value, fail):
         return None
     try:
         d = int(float(value))
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):      # text, or inf / nan
         d = 0
     if d not in (1, -1):
-        raise fail(f"direction must be +1 or -1, not {value!r}")
+        raise fail(f"direction must be +1 or -1, not {str(value)[:20]!r}")
     return d
 
 
@@ -72,8 +73,9 @@ def read_published_yaml(path: str | Path) -> PublishedFits:
             rng, doc.line("fits", i)))
     return PublishedFits(str(path), "published-fit", str(data.get("source", Path(path).stem)),
                          str(data.get("kind", "literature")), data.get("reference"),
-                         schema.number(doc, data.get("rho"), "rho", positive=True,
-                                       optional=True), tuple(fits))
+                         check_density(schema.number(doc, data.get("rho"), "rho",
+                                                     positive=True, optional=True),
+                                       "rho", doc.path, doc.line("rho")), tuple(fits))
 
 
 def _nonneg(doc, value, *keys):
@@ -86,7 +88,12 @@ def _nonneg(doc, value, *keys):
 
 def read_published_csv(path: str | Path) -> PublishedFits:
     text = read_text(path)
-    rows = list(csv.reader(io.StringIO(text)))
+    reader = csv.reader(io.StringIO(text))
+    try:
+        rows = list(reader)
+    except csv.Error as exc:        # an unclosed quote or a field beyond csv's limit
+        raise ParseError(f"not a readable CSV row ({exc})", path, max(reader.line_num, 1),
+                         hint="check the quotes of the row, or re-export the table") from None
     header = [h.strip().lower() for h in rows[0]] if rows else []
     missing = {"dof", "linear", "quadratic"} - set(header)
     if missing:

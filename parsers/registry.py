@@ -66,7 +66,7 @@ def detect(path: str | Path, families: tuple[str, ...] | None = None) -> Format:
     Sniffers of the formats that claim the suffix are asked first; when none of them
     recognises the content, every format is asked (users name Fluent report files ``.csv``).
     """
-    _load_all()
+    _load_families(families)
     pool = [f for f in _FORMATS.values() if families is None or f.family in families]
     suffix = Path(path).suffix.lower()
     by_suffix = [f for f in pool if suffix and suffix in f.suffixes]
@@ -126,6 +126,32 @@ def read(path: str | Path, format: str | None = None, families: tuple[str, ...] 
     return fmt.reader(path, **given)
 
 
+# The modules that register each family: a detection restricted to some families imports
+# only theirs, so that a small command does not pay for every format's module at start-up
+# (tests/test_light_imports.py checks this table against the full registry).
+_FAMILY_MODULES: dict[str, tuple[str, ...]] = {
+    "table": ("dialects",), "report": ("dialects",), "residuals": ("fluent_transcript",),
+    "sweep-file": ("sweepfile",), "published-fit": ("published_fit",),
+    "added-mass": ("mcc", "wamit"), "mesh-study": ("mesh_table",),
+    "decay-setup": ("decay_setup",), "track": ("tracks",),
+    "timing-log": ("timing", "timing_events"), "thrust-table": ("thrust",),
+    "thrust-schedule": ("thrust_schedule",), "propeller-thrust": ("propeller_thrust",),
+    "thruster-layout": ("thruster_layout",), "waypoints": ("waypoints",),
+    "hydrostatics": ("wamit_files",), "mesh": ("wamit_files",), "wamit-out": ("wamit_files",),
+    "simulator-model": ("model_files", "simulator_models"),
+    "trajectory-log": ("mavlink_tlog", "ros2_bag", "trajectory_log"),
+}
+
+
+def _load_families(families: tuple[str, ...] | None) -> None:
+    if families is None or any(f not in _FAMILY_MODULES for f in families):
+        _load_all()
+        return
+    import importlib
+    for module in sorted({m for f in families for m in _FAMILY_MODULES[f]}):
+        importlib.import_module(f"{__package__}.{module}")
+
+
 def _load_all() -> None:
     # Importing the format modules registers them; kept here so that `import
     # auvmodel.parsers.registry` alone gives the full registry.
@@ -134,4 +160,4 @@ def _load_all() -> None:
                    tracks, wamit, waypoints)
     from . import propeller_thrust, thruster_layout  # noqa: F401  (thrusters)
     from . import model_files, simulator_models  # noqa: F401  (simulator model imports)
-    from . import trajectory_log  # noqa: F401  (free-running logs)
+    from . import mavlink_tlog, ros2_bag, trajectory_log  # noqa: F401  (free-running logs)

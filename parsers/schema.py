@@ -9,15 +9,33 @@ from .records import DOFS
 from .yamlfile import Located
 
 
+def short(value: Any, limit: int = 40) -> str:
+    """A value as a message quotes it: its repr, cut to ``limit`` characters."""
+    text = repr(value)
+    return text if len(text) <= limit else text[:limit - 4] + " ..."
+
+
 def number(doc: Located, value: Any, *keys, positive: bool = False, optional: bool = False):
     if value is None and optional:
         return None
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise doc.error(f"'{'.'.join(map(str, keys))}' must be a finite number, not {value!r}",
-                        *keys)
+        raise doc.error(f"'{'.'.join(map(str, keys))}' must be a finite number, not "
+                        f"{short(value)}", *keys)
     if positive and value <= 0:
         raise doc.error(f"'{'.'.join(map(str, keys))}' must be positive", *keys)
     return float(value)
+
+
+def numbers(doc: Located, value: Any, *keys, length: int | None = None,
+            optional: bool = False) -> tuple[float, ...] | None:
+    """A list of finite numbers (of ``length`` when given)."""
+    if value is None and optional:
+        return None
+    name = ".".join(map(str, keys))
+    if not isinstance(value, list) or (length is not None and len(value) != length):
+        size = f"{length} " if length is not None else ""
+        raise doc.error(f"'{name}' must be a list of {size}numbers, not {short(value)}", *keys)
+    return tuple(number(doc, v, *keys, i) for i, v in enumerate(value))
 
 
 def dof(doc: Located, value: Any, *keys) -> str:

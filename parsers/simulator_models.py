@@ -329,35 +329,68 @@ def read_uuv_xacro(path, namespace: str | None = None) -> SimulatorModel:
 
 def read_uuv_params(path) -> SimulatorModel:
     """A UUV controller ``params.yaml`` (``uuv_control_interfaces/vehicle.py``)."""
-    import yaml
+    from .yamlfile import load
     path = str(path)
-    try:
-        d = yaml.safe_load(read_text(path)) or {}
-    except yaml.YAMLError as exc:
-        line = getattr(getattr(exc, "problem_mark", None), "line", None)
-        raise ParseError(f"not YAML: {exc}", path, None if line is None else line + 1) from None
+    doc = load(path)
+    d = doc.data or {}
+    if not isinstance(d, dict):
+        raise ParseError("is not a mapping of parameters (mass: ..., Ma: ...)", path, 1,
+                         hint="is this a UUV params.yaml?")
 
-    def sq(v):
+    def array(v, *keys):
+        try:
+            a = np.asarray(v, float)
+        except (TypeError, ValueError):
+            raise doc.error(f"'{'.'.join(map(str, keys))}' must hold numbers", *keys,
+                            hint="write a list of numbers") from None
+        if not (np.abs(a) <= 1e100).all():        # non-finite, or overflowing the checks
+            raise doc.error(f"'{'.'.join(map(str, keys))}' holds a non-finite number or one "
+                            "beyond any physical value", *keys, hint="repair the value")
+        return a
+
+    def number(key, within=d):
+        v = within.get(key)
         if v is None:
             return None
-        a = np.asarray(v, float)
-        return np.diag(a) if a.shape == (6,) else a.reshape(6, 6)
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise doc.error(f"'{key}' must be a number, not {type(v).__name__}", key)
+        return float(array(v, key))
+
+    def sq(key):
+        if d.get(key) is None:
+            return None
+        a = array(d[key], key)
+        if a.shape == (6,):
+            return np.diag(a)
+        if a.size != 36:
+            raise doc.error(f"'{key}' must hold 6 or 36 numbers, not {a.size}", key)
+        return a.reshape(6, 6)
+
+    def vector3(key):
+        if d.get(key) is None:
+            return None
+        a = array(d[key], key)
+        if a.shape != (3,):
+            raise doc.error(f"'{key}' must be 3 numbers [x, y, z]", key)
+        return a
     it = d.get("inertial")
-    inertia = None if not it else np.array(
+    if it is not None and not isinstance(it, dict):
+        raise doc.error("'inertial' must be a mapping (ixx: ..., iyy: ...)", "inertial")
+    inertia = None if not it else array(
         [[it.get("ixx", 0), it.get("ixy", 0), it.get("ixz", 0)],
          [it.get("ixy", 0), it.get("iyy", 0), it.get("iyz", 0)],
-         [it.get("ixz", 0), it.get("iyz", 0), it.get("izz", 0)]], float)
+         [it.get("ixz", 0), it.get("iyz", 0), it.get("izz", 0)]], "inertial")
     not_found = [k for k in ("mass", "inertial", "cog", "cob", "volume", "density", "Ma")
                  if d.get(k) is None]
-    dims = tuple(float(d[k]) for k in ("length", "width", "height")) if all(
+    dims = tuple(number(k) for k in ("length", "width", "height")) if all(
         d.get(k) is not None for k in ("length", "width", "height")) else None
+    base_link = d.get("base_link")
     return SimulatorModel("uuv-params", path, "FLU-positions", "derivative",
-                          sq(d.get("linear_damping")), sq(d.get("quad_damping")),
-                          sq(d.get("Ma")), "positive", d.get("mass"),
-                          None if d.get("cog") is None else np.array(d["cog"], float),
-                          inertia, d.get("volume"),
-                          None if d.get("cob") is None else np.array(d["cob"], float),
-                          "link origin", d.get("density"), d.get("base_link"), None, False,
+                          sq("linear_damping"), sq("quad_damping"),
+                          sq("Ma"), "positive", number("mass"), vector3("cog"),
+                          inertia, number("volume"), vector3("cob"),
+                          "link origin", number("density"),
+                          None if base_link is None else str(base_link), None, False,
                           dims, tuple(not_found))
 
 

@@ -27,6 +27,7 @@ from typing import Mapping
 
 from . import schema
 from .errors import UnitError
+from .plausibility import check_density
 from .records import CfdConventions, SweepFile, SweepRun
 from .registry import register_format
 from .units import lookup
@@ -105,6 +106,7 @@ def read_sweep_file(path: str | Path, *, units: Mapping[str, str] | str | None =
                             "in the README")
     dof = schema.dof(doc, data["dof"], "dof")
     rho = schema.number(doc, data.get("rho"), "rho", positive=True, optional=True)
+    check_density(rho, "rho", doc.path, doc.line("rho"))
     conv_raw = schema.mapping(doc, data.get("conventions") or {}, "conventions",
                               allowed=CONVENTION_KEYS)
     conventions = parse_conventions(

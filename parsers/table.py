@@ -213,8 +213,9 @@ def _float_precision() -> str | None:
 def _fast_path(path: str, layout: HeaderLayout, n: int):
     """pandas' C parser; ``None`` when anything looks off, so that the re-scan decides.
 
-    ``float_precision="round_trip"`` with pandas 2, whose default parser can be one ulp off
-    ``float()`` (pandas 3's is exact and faster); the slow path uses ``float()``.
+    pandas 3's parser is exact (as ``float()``, which the slow path uses); pandas 2's default
+    is not (up to thousands of ulps on a 17-digit number with leading zeros, such as
+    0.00010679817392929995), so with pandas 2 numpy's reader is used instead.
     Blank lines are kept as rows (``skip_blank_lines=False``) so that row i is file line
     ``data_start + 1 + i``; a blank line, a short (truncated) row or a literal NaN shows up
     as NaN, an extra field as a ParserWarning: each sends the file to the line-by-line
@@ -224,6 +225,12 @@ def _fast_path(path: str, layout: HeaderLayout, n: int):
     global _FLOAT_PRECISION
     if _FLOAT_PRECISION == "unset":
         _FLOAT_PRECISION = _float_precision()
+    if _FLOAT_PRECISION == "round_trip":
+        # pandas 2: its round-trip parser takes the GIL for every number (4.4x a plain
+        # read_csv on 1 M rows); numpy's C reader is exact too, at 1.6x
+        return _exact_numpy_path(path, layout, n)
+    if _extra_fields(path, layout, n):
+        return None, None
     try:
         with warnings.catch_warnings():
             # a row with more fields than the header: pandas drops the extra with a
@@ -243,12 +250,63 @@ def _fast_path(path: str, layout: HeaderLayout, n: int):
     return data, lines
 
 
+def _extra_fields(path: str, layout: HeaderLayout, n: int) -> bool:
+    """Whether the first data row holds more delimiters than ``n`` columns allow.
+
+    pandas' C parser sizes its columns from the first row: one of 10^5 extra fields there
+    costs it seconds to minutes before it warns, which the re-scan refuses at once, naming
+    the line.  A long row further down fails fast inside pandas ("Expected n fields"), so
+    only the first row is counted — reading the whole file again would cost a third of the
+    parse."""
+    if layout.sep == "ws" or len(layout.sep) != 1:
+        return False
+    limit = 1 << 20
+    try:
+        with open(path, "rb") as fh:
+            for _ in range(layout.data_start):
+                if not fh.readline(limit).endswith(b"\n"):
+                    return False
+            row = fh.readline(limit)
+    except OSError:
+        return True
+    return len(row) >= limit or row.count(layout.sep.encode()) > n - 1
+
+
+def _exact_numpy_path(path: str, layout: HeaderLayout, n: int):
+    """``numpy.loadtxt``, which converts each number as ``float()`` does; ``None`` when
+    anything looks off.  It skips blank lines, so the rows are counted against the file's
+    lines: any difference (a blank line) sends the file to the re-scan, as do a short or long
+    row, a non-number (its errors) and a literal NaN."""
+    try:
+        with open(path, "rb") as fh:
+            raw = fh.read()
+        if b"\r" in raw and b"\n" not in raw:          # old Mac line ends: the re-scan
+            return None, None
+        n_lines = raw.count(b"\n") + (0 if raw.endswith(b"\n") else 1)
+        del raw
+        with warnings.catch_warnings():
+            # "input contained no data": the re-scan reports an empty table with its line
+            warnings.simplefilter("ignore", UserWarning)
+            data = np.loadtxt(path, delimiter=None if layout.sep == "ws" else layout.sep,
+                              skiprows=layout.data_start, dtype=np.float64, comments=None,
+                              quotechar='"', encoding="utf-8", ndmin=2)
+    except Exception:            # any failure: the line-by-line scan gives the real cause
+        return None, None
+    if (data.shape != (n_lines - layout.data_start, n) or np.isnan(data).any()):
+        return None, None
+    lines = np.arange(layout.data_start + 1, layout.data_start + 1 + data.shape[0])
+    return data, lines
+
+
 def _split(line: str, layout: HeaderLayout) -> list[str]:
     if layout.sep == "ws":
         return line.split()
     if '"' in line:
         import csv
-        return next(csv.reader([line], delimiter=layout.sep))
+        try:
+            return next(csv.reader([line], delimiter=layout.sep))
+        except csv.Error:       # a field beyond csv's size limit: the caller names the line
+            pass
     return line.split(layout.sep)
 
 

@@ -11,7 +11,7 @@ DOF and direction, the unit in the header::
 Columns are named ``<dof>+`` / ``<dof>-`` (also ``<dof> +1``, ``<dof> fwd`` / ``rev``);
 surge, sway and heave take a force unit, roll, pitch and yaw a moment unit.  Values are
 magnitudes (≥ 0) of the thrust along the run's direction; an empty cell means "not measured
-at this command".  Commands are numbers in the thruster's own units (kept as written, not
+at this command" (a written ``NaN`` is refused at its line, never interpolated over).  Commands are numbers in the thruster's own units (kept as written, not
 converted) and must increase down the file.
 
 :meth:`ThrustTable.thrust` interpolates each curve with a monotone cubic (PCHIP, Fritsch &
@@ -223,6 +223,13 @@ def thrust_rows(lines: list[str], h: int, sep, headers: list[str],
         row = []
         for j, factor in columns:
             v = ex.number(fields[j], path, lineno, f"column '{headers[j]}'", text, decimal)
+            if math.isnan(v) and fields[j].strip():
+                # an empty cell is "not measured here"; a written NaN is a failed reading
+                # that interpolation would silently paper over
+                raise ParseError(f"column '{headers[j]}': '{fields[j].strip()}' is not a "
+                                 "measured thrust", path, lineno, text=text,
+                                 hint="write the measured value, or leave the cell empty if "
+                                      "this command was not measured")
             if math.isinf(v) or v < 0:
                 raise ParseError(f"column '{headers[j]}': {fields[j].strip()} is not a "
                                  "thrust magnitude ≥ 0", path, lineno, text=text,

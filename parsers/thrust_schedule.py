@@ -12,6 +12,8 @@ with a letter) are skipped; every row keeps its 1-based file line.  Times must i
 """
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -46,6 +48,9 @@ class ThrustSchedule:
                     and np.allclose(self.thrust, other.thrust, rtol=rtol, atol=atol))
 
 
+MAX_VALUE = 1e9         # [s | N | N m]: beyond it a value is damaged, not a schedule
+
+
 def read_thrust_schedule(path: str | Path) -> ThrustSchedule:
     """Read a thrust schedule (see the module docstring).
 
@@ -66,6 +71,16 @@ def read_thrust_schedule(path: str | Path) -> ThrustSchedule:
             rows.append([parse_number(f) for f in fields])
         except ValueError:
             raise ParseError("not a number", path, lineno, text=line) from None
+        bad = [k for k, v in enumerate(rows[-1]) if not math.isfinite(v)]
+        if bad:                   # a NaN thrust would be held for the whole step, silently
+            raise ParseError(f"{COLUMNS[bad[0]]} is '{fields[bad[0]].strip() or 'empty'}', "
+                             "not a finite number", path, lineno, text=line,
+                             hint="write every value of the row (0 for no thrust)")
+        big = [k for k, v in enumerate(rows[-1]) if abs(v) > MAX_VALUE]
+        if big:                   # no thruster gives that; a simulation of it never ends
+            raise ParseError(f"{COLUMNS[big[0]]} = {fields[big[0]].strip()[:20]} is beyond any "
+                             f"vehicle (|value| > {MAX_VALUE:.0e})", path, lineno, text=line,
+                             hint="check the units of the column")
         if len(rows) > 1 and rows[-1][0] <= rows[-2][0]:
             raise ParseError("schedule times must increase", path, lineno, text=line,
                              hint=f"the previous row (line {lines[-1]}) is at t = "

@@ -36,6 +36,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from . import schema
+from .plausibility import check_density
 from .propeller_thrust import PropellerThrust, read_propeller_thrust
 from .registry import register_format
 from .yamlfile import Located, load
@@ -170,6 +171,7 @@ def _curve(doc: Located, item: dict, keys, base: Path):
                             positive=True)
         rho = schema.number(doc, item.get("fluid_density"), *keys, "fluid_density",
                             positive=True, optional=True)
+        check_density(rho, "fluid_density", doc.path, doc.line(*keys, "fluid_density"))
         unit = item.get("command_unit", "rad/s")
         if unit != "rad/s":
             raise doc.error(f"gz-sim's law takes ω in rad/s, not {unit!r}", *keys,

@@ -162,17 +162,41 @@ def _columns(lines, start, sep, n, path, decimal=".", what=None):
     return np.array(nums, dtype=float).reshape(len(rows), n), np.array(rows, dtype=np.int64)
 
 
+MAX_FRAME = 1e9                 # 1e9 frames: over a year of video at 30 fps
+
+
 def _frames(col, lines, path, name) -> np.ndarray:
     bad = ~np.isfinite(col) | (col != np.round(col))
     if bad.any():
         k = int(np.argmax(bad))
         raise ParseError(f"{name}: frame '{col[k]:g}' is not a whole number", path,
                          int(lines[k]), hint="frames are integers; gaps go in x and y")
+    big = np.abs(col) > MAX_FRAME           # range-checked before the int64 cast
+    if big.any():
+        k = int(np.argmax(big))
+        raise ParseError(f"{name}: frame '{col[k]:g}' is beyond any video (more than "
+                         f"{MAX_FRAME:.0e} frames)", path, int(lines[k]),
+                         hint="repair the frame column")
     if (np.diff(col) <= 0).any():
         k = int(np.argmax(np.diff(col) <= 0)) + 1
         raise ParseError(f"{name}: frame {col[k]:g} does not increase", path, int(lines[k]),
                          hint="sort the rows by frame and delete repeated frames")
     return col.astype(np.int64)
+
+
+def _times(col, lines, path, name) -> np.ndarray:
+    """A track's time column: finite and increasing (rows out of order would be fitted as
+    a motion that never happened)."""
+    bad = ~np.isfinite(col)
+    if bad.any():
+        k = int(np.argmax(bad))
+        raise ParseError(f"{name}: time '{col[k]:g}' is not a finite number", path,
+                         int(lines[k]), hint="repair the t column")
+    if (np.diff(col) <= 0).any():
+        k = int(np.argmax(np.diff(col) <= 0)) + 1
+        raise ParseError(f"{name}: time {col[k]:g} does not increase", path, int(lines[k]),
+                         hint="sort the rows by time and delete repeated rows")
+    return col
 
 
 # --- Tracker (Open Source Physics) data export -----------------------------------------------
@@ -215,7 +239,7 @@ def read_tracker(path: str | Path, unit: str | None = None, y_up: bool | None = 
         fr = cols.get("frame")
         frames = (_frames(data[:, fr], rows, path, name) if fr is not None
                   else np.arange(len(rows)))
-        t = data[:, cols["t"]] if "t" in cols else None
+        t = _times(data[:, cols["t"]], rows, path, name) if "t" in cols else None
         tracks.append(Track(name, path, "tracker-text", frames, data[:, cols["x"]],
                             data[:, cols["y"]], rows, _unit(unit, path, i + 2),
                             True if y_up is None else y_up, i + 2,

@@ -13,7 +13,10 @@ columns, all optional but ``t``:
 * ``t`` — time [s], non-decreasing; any origin (it is kept; the pipeline subtracts it);
 * ``u v w p q r`` — body velocities (DVL, IMU, motion capture);
 * ``X Y Z K M N`` — the applied generalised force τ (thrust after allocation);
-* ``phi theta psi`` — attitude (only restoring forces need it).
+* ``phi theta psi`` — attitude (only restoring forces need it);
+* ``cmd:KEY`` — a thruster command (KEY a thruster's name, ``servo1``, ``rc1``...), kept as
+  logged with its unit ``us`` (PWM), ``N``, ``rad/s``, ``1`` (normalised) or ``%``; the
+  spec's thruster block turns commands into τ when the log has no τ.
 
 Sensors sample at their own rates: an empty field means "not sampled in this row", so a
 DVL at 10 Hz and an IMU at 50 Hz share one file.  Each channel keeps its own sample times
@@ -38,6 +41,9 @@ from .units import known_units, lookup
 VELOCITIES = ("u", "v", "w", "p", "q", "r")
 FORCES = ("X", "Y", "Z", "K", "M", "N")
 ATTITUDE = ("phi", "theta", "psi")
+# thruster commands ``cmd:KEY`` keep their logged values; the unit as TrajectoryLog.units has it
+COMMAND = "cmd:"
+COMMAND_UNITS = {"us": "us", "µs": "us", "N": "N", "rad/s": "rad/s", "1": "1", "%": "%"}
 # the dimension each column's unit must have (linear channels first, then angular ones)
 DIMENSION = {**dict.fromkeys(("u", "v", "w"), "velocity"),
              **dict.fromkeys(("p", "q", "r"), "angular_velocity"),
@@ -109,9 +115,23 @@ def read_trajectory_log(path: str | Path) -> TrajectoryLog:
     names, factors, units = [], [], {}
     for raw in htext.split(sep):
         name, unit = _split_header(raw)
+        if name.startswith(COMMAND) and len(name) > len(COMMAND):
+            # a thruster command, kept as logged: its unit says what it is (PWM, thrust...)
+            if name in names:
+                raise ParseError(f"column {name!r} appears twice", path, hline, text=htext)
+            if unit not in COMMAND_UNITS:
+                raise UnitError(f"column {name!r}: " + ("no unit" if not unit else
+                                f"{unit!r} is not a command unit"), path, hline, text=htext,
+                                hint=f"write it as '{name} (UNIT)', UNIT one of "
+                                     f"{', '.join(sorted(set(COMMAND_UNITS.values())))}")
+            names.append(name)
+            factors.append(1.0)
+            units[name] = COMMAND_UNITS[unit]
+            continue
         if name not in DIMENSION:
             raise ParseError(f"unknown column {name!r}", path, hline, text=htext,
-                             hint="columns are t, u v w p q r, X Y Z K M N, phi theta psi")
+                             hint="columns are t, u v w p q r, X Y Z K M N, phi theta psi, "
+                                  "cmd:KEY")
         if name in names:
             raise ParseError(f"column {name!r} appears twice", path, hline, text=htext)
         u = lookup(unit) if unit else None
@@ -168,8 +188,10 @@ def _sniff(lines: list[str]) -> float:
     if i < 0:
         return 0.0
     names = {_split_header(f)[0] for f in lines[i].split(sniff_sep(lines[i], "\t"))}
-    # time plus at least one velocity and one force column, nothing else foreign
-    if "t" in names and names & set(VELOCITIES) and names & set(FORCES) \
+    commands = {n for n in names if n.startswith(COMMAND)}
+    names -= commands
+    # time plus at least one velocity and one force (or command) column, nothing foreign
+    if "t" in names and names & set(VELOCITIES) and (names & set(FORCES) or commands) \
             and names <= set(DIMENSION):
         return 0.95
     return 0.0

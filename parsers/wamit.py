@@ -106,6 +106,11 @@ def assemble(path: str, fmt: str, rows: list[Row], *, n_dof: int | None = None,
         present, lines = np.zeros((n, n), bool), np.zeros((n, n), np.int64)
         with_b = all(r[4] is not None for r in rs)
         for _, i, j, av, bv, ln in rs:
+            if not (1 <= i <= n and 1 <= j <= n):     # rows of a .out's table, unchecked
+                raise ParseError(f"({i},{j}) is beyond mode {n} of {n // 6} "
+                                 f"bod{'y' if n == 6 else 'ies'}", path, ln,
+                                 text=text[ln - 1] if text else None,
+                                 hint="repair the row (modes are 1 ... 6N)")
             if present[i - 1, j - 1]:
                 label = Block(omega, a, None, present, lines).label()
                 raise ParseError(f"({i},{j}) is given twice in the {label} block (first at "

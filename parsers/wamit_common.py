@@ -7,12 +7,19 @@ import re
 from .errors import ParseError
 from .table import parse_number
 
-NUM = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[EeDd][+-]?\d+)?"
+# one way to match each number (no "\d+\.?\d*", which backtracks quadratically on a long
+# run of digits: the sniffers see every file)
+NUM = r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[EeDd][+-]?\d+)?"
 _NUMS = re.compile(NUM)
 _INT = re.compile(r"[+-]?\d+")
 #: GRAV of a GDF or ``.out`` -> the length unit of its coordinates and ULEN (issue item 1).
 GRAVITY_UNITS = ((9.80665, 0.1, "m", 1.0), (32.174, 0.2, "ft", 0.3048))
 _OVERFLOW = "(asterisks mean the value overflowed WAMIT's E14.6 field)"
+#: The largest mode number read: 100 bodies.  A larger index is a damaged row, and taking it
+#: would size a (6N x 6N) matrix from it (an index of 1e20 overflows int64 outright).
+MAX_MODE = 600
+#: The largest magnitude read: beyond it a value is damaged (and the matrix checks overflow).
+LARGEST = 1e100
 
 
 def unit_of_gravity(gravity: float, path: str, line: int, override: str | None = None
@@ -34,10 +41,10 @@ def _number(tok: str, what: str, path: str, lineno: int, line: str) -> float:
         raise ParseError(f"{what} '{tok}' is not a number" + (
             f" {_OVERFLOW}" if "*" in tok else ""), path, lineno, text=line,
             hint="repair the row or re-run WAMIT") from None
-    if not math.isfinite(v):
-        raise ParseError(f"{what} is {tok}: WAMIT never writes a non-finite value", path,
-                         lineno, text=line, hint="the solve failed there; re-run WAMIT or "
-                                                 "delete the block")
+    if not math.isfinite(v) or abs(v) > LARGEST:
+        raise ParseError(f"{what} is {tok[:20]}: WAMIT never writes a non-finite value (nor "
+                         f"one beyond {LARGEST:.0e})", path, lineno, text=line,
+                         hint="the solve failed there; re-run WAMIT or delete the block")
     return v
 
 
@@ -51,7 +58,11 @@ def _index(tok: str, what: str, n_dof: int | None, path: str, lineno: int, line:
     if not _INT.fullmatch(tok):
         raise ParseError(f"{what} '{tok}' is not a mode number", path, lineno, text=line,
                          hint="modes are integers 1 ... 6N")
-    v = int(tok)
+    v = int(tok) if len(tok) < 8 else MAX_MODE + 1      # no 5000-digit int() either
+    if v > MAX_MODE:
+        raise ParseError(f"{what} = {tok[:20]} is not a plausible mode number (at most "
+                         f"{MAX_MODE}, i.e. 100 bodies)", path, lineno, text=line,
+                         hint="repair the row (modes are 1 ... 6N)")
     if v < 1:
         raise ParseError(f"{what} = {v}: WAMIT numbers modes from 1", path, lineno, text=line,
                          hint="repair the row (modes are 1 ... 6N)")

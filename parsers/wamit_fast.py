@@ -12,6 +12,7 @@ import numpy as np
 
 from .matrix import NONDIMENSIONAL
 from .table import parse_number
+from .wamit_common import LARGEST, MAX_MODE
 from .textfile import head_lines
 from .wamit_records import Block, HydroCoefficients
 
@@ -41,10 +42,13 @@ def read_fast(path: str, column1: str, n_dof: int | None, require) -> HydroCoeff
     except Exception:           # the line-by-line reader gives the cause and the line
         return None
     data = frame.to_numpy(dtype=np.float64, copy=False)
-    if len(data) == 0 or np.isnan(data[:, :4]).any():
-        return None
+    if len(data) == 0 or not (np.abs(data[:, :4]) <= LARGEST).all() \
+            or (np.abs(data[:, 4]) > LARGEST).any():
+        return None                # the line-by-line reader names the damaged value
     per, ii, jj, a, b = data.T
-    if np.any(ii != np.round(ii)) or np.any(jj != np.round(jj)) or ii.min() < 1 or jj.min() < 1:
+    # range-checked before the int64 cast: a mode index of 1e20 would overflow it
+    if np.any(ii != np.round(ii)) or np.any(jj != np.round(jj)) or ii.min() < 1 or jj.min() < 1 \
+            or max(ii.max(), jj.max()) > MAX_MODE or not np.isfinite(per).all():
         return None
     ii, jj = ii.astype(np.int64), jj.astype(np.int64)
     limit = per <= 0

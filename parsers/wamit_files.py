@@ -225,7 +225,7 @@ def read_wamit_gdf(path: str | Path, *, length_unit: Literal["m", "ft"] | None =
                          "higher-order GDF (ILOWHI=1), whose patches are not panels", path, 4,
                          text=text[3], hint="export the body as low-order panels (ILOWHI=0, "
                                             "NPAN alone on line 4) or as another mesh format")
-    if not t4 or not _INT.fullmatch(t4[0]) or int(t4[0]) < 1:
+    if not t4 or not _INT.fullmatch(t4[0]) or len(t4[0]) > 9 or int(t4[0]) < 1:
         raise ParseError("line 4 must hold NPAN, the number of panels", path, 4,
                          text=text[3], hint=hint)
     npan = int(t4[0])

@@ -13,7 +13,6 @@ one is refused (a leg needs a length), and a mission needs two waypoints.
 """
 from __future__ import annotations
 
-import csv
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,7 +21,7 @@ import numpy as np
 
 from .errors import ParseError
 from .registry import register_format
-from .textfile import first_content, numbered_lines, read_text
+from .textfile import first_content, numbered_lines, read_text, split_line
 
 HEADER = ("x (m)", "y (m)")
 
@@ -41,6 +40,8 @@ class Waypoints:
         return np.array(self.points, float)
 
 
+MAX_DISTANCE = 1e6      # [m] 1000 km: beyond any mission of an underwater vehicle
+
 def read_waypoints(path: str | Path) -> Waypoints:
     """Waypoints from a CSV with header ``x (m),y (m)`` (NED, metres), one per row.
 
@@ -58,13 +59,13 @@ def read_waypoints(path: str | Path) -> Waypoints:
         raise ParseError("no header and no waypoints", path, max(n_lines, 1),
                          hint="write a header 'x (m),y (m)' and one waypoint per row")
     n0, head = rows[0]
-    cells = tuple(c.strip() for c in next(csv.reader([head])))
+    cells = tuple(c.strip() for c in split_line(head))
     if cells != HEADER:
         raise ParseError(f"header must be 'x (m),y (m)', found {head.strip()!r}", path, n0,
                          text=head, hint="waypoints are NED north, east in metres")
     points, where = [], []
     for n, t in rows[1:]:
-        cells = [c.strip() for c in next(csv.reader([t]))]
+        cells = [c.strip() for c in split_line(t)]
         if len(cells) != 2:
             raise ParseError(f"expected 2 values (x, y), found {len(cells)}", path, n, text=t)
         try:
@@ -73,6 +74,9 @@ def read_waypoints(path: str | Path) -> Waypoints:
             raise ParseError("waypoint is not a pair of numbers", path, n, text=t) from None
         if not (math.isfinite(x) and math.isfinite(y)):
             raise ParseError("waypoint is not finite", path, n, text=t)
+        if max(abs(x), abs(y)) > MAX_DISTANCE:   # a mission to it would never end
+            raise ParseError(f"waypoint is more than {MAX_DISTANCE / 1e3:g} km from the "
+                             "origin", path, n, text=t, hint="check the units (metres)")
         if points and (x, y) == points[-1]:
             raise ParseError(f"waypoint repeats the previous one (line {where[-1]})", path, n,
                              text=t, hint="delete the repeated row: a leg needs a length")
@@ -89,7 +93,7 @@ def _sniff(lines: list[str]) -> float:
     i = first_content(lines)
     if i < 0:
         return 0.0
-    return 0.9 if tuple(c.strip() for c in next(csv.reader([lines[i]]), [])) == HEADER else 0.0
+    return 0.9 if tuple(c.strip() for c in split_line(lines[i])) == HEADER else 0.0
 
 
 register_format("waypoints", (".csv",), read_waypoints, _sniff,

@@ -91,7 +91,31 @@ SAMPLES.update({
 SAMPLES["trajectory-log"] = ("t (s),u (m/s),r (deg/s),X (N),N (N m)\n0.0,0.1,,5,0\n"
                              "0.1,,1.5,5,0\n", ".csv")
 
-BINARY = {"mss-mat"}
+# binary free-running logs, written by their own libraries (binary_sample)
+SAMPLES.update({"ros2-bag": (b"", ".mcap"), "mavlink-tlog": (b"", ".tlog")})
+
+BINARY = {"mss-mat", "ros2-bag", "mavlink-tlog"}
+
+
+def binary_sample(fmt: str) -> bytes:
+    """The bytes of a small good file of a binary format (skips without its library)."""
+    if fmt == "mss-mat":
+        return mat_sample()
+    import pytest
+
+    from auvmodel.pipeline.experiments import synthetic, synthetic_formats
+    log = synthetic.synthesize(duration=2.0, seed=1)
+    if fmt == "mavlink-tlog":
+        pytest.importorskip("pymavlink")
+        import tempfile
+        from pathlib import Path
+        with tempfile.TemporaryDirectory() as d:
+            return synthetic_formats.write_tlog(log, Path(d) / "s.tlog").read_bytes()
+    pytest.importorskip("rosbags")
+    import tempfile
+    from pathlib import Path
+    with tempfile.TemporaryDirectory() as d:
+        return synthetic_formats.write_bag(log, Path(d) / "s", "mcap").read_bytes()
 
 
 def mat_sample() -> bytes:
@@ -116,7 +140,7 @@ RECORD = {"starccm-report": "ReportTable", "fluent-transcript": "ResidualHistory
 RECORD.update({"propeller-thrust": "PropellerThrust", "thruster-layout": "ThrusterLayout"})
 RECORD.update({f: "SimulatorModel" for f in ("gz-sdf", "uuv-xacro", "uuv-params",
                                               "model-json", "mss-mat")})
-RECORD.update({"trajectory-log": "TrajectoryLog"})
+RECORD.update({f: "TrajectoryLog" for f in ("trajectory-log", "ros2-bag", "mavlink-tlog")})
 RECORD.update({f: "Table" for f in SAMPLES if f not in RECORD})
 
 # options a format needs to read its sample (no density is ever defaulted)

@@ -51,7 +51,7 @@ def test_python_dash_m():
 
 
 def test_fit_damping_to_stdout_is_a_spec():
-    res = CliRunner().invoke(cli, ["fit-damping", *PUBLISHED, "--dof", "surge", "-q"])
+    res = CliRunner().invoke(cli, ["fit-damping", *PUBLISHED, "--dof", "surge", "-q", "-o", "-"])
     assert res.exit_code == 0
     spec = yaml.safe_load(res.stdout)
     assert spec["damping"]["surge"]["nominal"]["linear"] == pytest.approx(5.37945)
@@ -70,7 +70,8 @@ def test_output_rule_create_then_update_keeps_other_sources(tmp_path):
     assert set(spec["damping"]) == {"surge", "sway", "heave", "yaw"}
     # `merge SPEC -o SPEC` updates in place; without -o, SPEC is only read
     text = out.read_text()
-    res = CliRunner().invoke(cli, ["merge", str(out), "--weights", "starccm=0", "--dof", "surge"])
+    res = CliRunner().invoke(cli, ["merge", str(out), "--weights", "starccm=0", "--dof", "surge",
+                                   "-o", "-"])
     assert res.exit_code == 0 and out.read_text() == text
     assert yaml.safe_load(res.stdout)["damping"]["surge"]["weights"] == {"starccm": 0.0}
 
@@ -115,7 +116,7 @@ def test_units_option_and_recorded_assumption(tmp_path):
     sweep.write_text(f"auvmodel_sweep: 1\nsource: fluent\ndof: surge\nruns:\n{runs}")
     res = CliRunner().invoke(cli, ["fit-damping", str(sweep), "-q"])
     assert res.exit_code == 1 and "has no unit" in res.stderr and "--units" in res.stderr
-    res = CliRunner().invoke(cli, ["fit-damping", str(sweep), "--units", "drag=N", "-q"])
+    res = CliRunner().invoke(cli, ["fit-damping", str(sweep), "--units", "drag=N", "-q", "-o", "-"])
     assert res.exit_code == 0, res.stderr
     spec = yaml.safe_load(res.stdout)
     assert any("'drag' in N (given by the user)" in a
@@ -123,7 +124,8 @@ def test_units_option_and_recorded_assumption(tmp_path):
 
 
 def test_fluent_sweep_and_table_units(tmp_path):
-    res = CliRunner().invoke(cli, ["fit-damping", str(CISCREA / "tables" / "ftps_kts.csv"), "-q"])
+    res = CliRunner().invoke(cli, ["fit-damping", str(CISCREA / "tables" / "ftps_kts.csv"), "-q",
+                                   "-o", "-"])
     spec = yaml.safe_load(res.stdout)
     assert spec["damping"]["surge"]["nominal"]["quadratic"] == pytest.approx(25.7540, rel=1e-4)
 
@@ -163,7 +165,7 @@ def test_x_kind_option_names_an_unlabelled_first_column(tmp_path):
     res = CliRunner().invoke(cli, ["fit-damping", str(bare), "-q"])
     assert res.exit_code == 1 and "--x-kind" in res.stderr
     res = CliRunner().invoke(cli, ["fit-damping", str(bare), "--x-kind", "speed",
-                                   "--units", "case=m/s", "-q"])
+                                   "--units", "case=m/s", "-q", "-o", "-"])
     assert res.exit_code == 0, res.stderr
     assert yaml.safe_load(res.stdout)["damping"]["surge"]["nominal"]["quadratic"] > 20
 

@@ -58,4 +58,4 @@ def test_exit_codes_used_by_the_cli_are_in_the_table():
         text = f.read_text()
         used |= {int(n) for n in re.findall(r"(?:sys\.exit|SystemExit)\((\d)\)", text)}
     assert used <= set(EXIT_CODES), used - set(EXIT_CODES)
-    assert set(EXIT_CODES) == {0, 1, 2, 3, 4}
+    assert set(EXIT_CODES) == {0, 1, 2, 3, 4, 130}            # 130: interrupted (Ctrl-C)

@@ -44,7 +44,7 @@ def test_thrusters_command_writes_reports_and_plots(tmp_path, base):
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     # the spec alone (no --layout) is analysed again, same numbers
     again = run("thrusters", out)
-    assert again.exit_code == 0 and "yaw   " in again.stderr
+    assert again.exit_code == 0 and "yaw   " in again.stdout          # the report: stdout
 
 
 def test_thruster_gates_exit_3(tmp_path, base):
@@ -73,14 +73,15 @@ def test_fins_are_refused_in_the_spec(tmp_path, base):
 def test_simulate_and_linearize_take_the_thrusters(tmp_path, base):
     spec = tmp_path / "t.yaml"
     run("thrusters", base, "--layout", LAYOUT, "-o", spec)
-    res = run("simulate", spec, "--thrust", "yaw=20", "--duration", "3", "--dt", "0.5")
+    res = run("simulate", spec, "--thrust", "yaw=20", "--duration", "3", "--dt", "0.5",
+              "--csv", "-")
     assert res.exit_code == 0, res.stderr
     head = res.stdout.splitlines()[0].split(",")
     assert "f_H1" in head and "N_applied" in head
     last = dict(zip(head, map(float, res.stdout.splitlines()[-1].split(","))))
     assert last["N_applied"] == pytest.approx(6.0, abs=1e-4)           # saturated
     ideal = run("simulate", spec, "--thrust", "yaw=20", "--duration", "3", "--dt", "0.5",
-                "--ideal-thrusters")
+                "--ideal-thrusters", "--csv", "-")
     assert "f_H1" not in ideal.stdout.splitlines()[0]
     lin = run("linearize", spec)
     assert lin.exit_code == 0 and yaml.safe_load(lin.stdout)["thruster_inputs"]["inputs"][0] == "H1"

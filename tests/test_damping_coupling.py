@@ -109,10 +109,10 @@ def test_manifest_damping_matrix_block(tmp_path):
     data.pop("uncertainty", None)
     p = tmp_path / "manifest.yaml"
     p.write_text(yaml.safe_dump(data, sort_keys=False))
-    res = CliRunner().invoke(cli, ["build", str(p), "--outdir", str(tmp_path)])
+    res = CliRunner().invoke(cli, ["build", str(p), "--outdir", str(tmp_path / "out")])
     assert res.exit_code == 0, res.stderr
-    s = specs.load(tmp_path / "CISCREA.yaml")
+    s = specs.load(tmp_path / "out" / "CISCREA.yaml")
     assert s["damping_matrix"]["linear"][1][5] == 0.4
     assert s["damping_matrix"]["quadratic"][5][1] == 0.05
-    sdf = (tmp_path / "CISCREA.sdf").read_text()
+    sdf = (tmp_path / "out" / "CISCREA.sdf").read_text()
     assert "<yR>-0.4</yR>" in sdf and "<nVabsV>-0.05</nVabsV>" in sdf   # both indices flip

@@ -64,7 +64,7 @@ def test_rexrov_xacro_properties_resolved_and_exported_back(tmp_path, simulators
 
 
 def test_rexrov_import_says_what_it_did_not_find(simulators):
-    res = CliRunner().invoke(cli, ["import", str(simulators / "rexrov.gazebo.xacro")])
+    res = CliRunner().invoke(cli, ["import", str(simulators / "rexrov.gazebo.xacro"), "-o", "-"])
     assert res.exit_code == 0, res.stderr
     assert "not found: mass, CG and inertia" in res.stderr
     assert "not found: fluid density" in res.stderr

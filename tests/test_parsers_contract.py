@@ -23,7 +23,7 @@ from auvmodel.parsers.registry import Format
 
 from conftest import BAD, CISCREA
 
-from format_samples import BINARY, FAMILIES, READ_OPTIONS, RECORD, SAMPLES, mat_sample
+from format_samples import BINARY, FAMILIES, READ_OPTIONS, RECORD, SAMPLES, binary_sample
 
 
 def sample_path(tmp_path, fmt, name="sample"):
@@ -32,7 +32,7 @@ def sample_path(tmp_path, fmt, name="sample"):
         return CISCREA / "starccm" / "surge.yaml"
     path = tmp_path / (name + suffix if name == "sample" else name)
     if fmt in BINARY:
-        path.write_bytes(mat_sample())
+        path.write_bytes(binary_sample(fmt))
     else:
         path.write_text(text, encoding="utf-8")
     return path

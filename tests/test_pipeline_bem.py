@@ -137,7 +137,7 @@ def test_mesh_command_end_to_end(tmp_path):
     from auvmodel.parsers.wamit import read_wamit_1
     gdf = _write_gdf(tmp_path / "sphere.gdf", sphere(1.0, 24, 40))
     out, one = tmp_path / "s.yaml", tmp_path / "sphere.1"
-    res = CliRunner().invoke(cli, ["added-mass", "--mesh", str(gdf), "--rho", "1.0",
+    res = CliRunner().invoke(cli, ["added-mass", "--mesh", str(gdf), "--rho", "1.0", "--allow-density",
                                    "--write-wamit", str(one), "-o", str(out)])
     assert res.exit_code == 0, res.stderr
     block = yaml.safe_load(out.read_text())["added_mass"]
@@ -193,7 +193,7 @@ def test_stl_in_millimetres(tmp_path):
     stl = tmp_path / "sphere.stl"
     stl.write_text("\n".join(rows + ["endsolid s"]) + "\n")
     res = CliRunner().invoke(cli, ["added-mass", "--mesh", str(stl), "--mesh-units", "mm",
-                                   "--rho", "1.0"])
+                                   "--rho", "1.0", "--allow-density", "-o", "-"])
     assert res.exit_code == 0, res.stderr
     diag = yaml.safe_load(res.stdout)["added_mass"]["diagonal"]
     assert diag[1] == pytest.approx(SPHERE, rel=0.01)      # triangulated: within 1 %

@@ -151,14 +151,14 @@ def test_depth_commands(tmp_path, cache_dir):
         rows += [" ".join(f"{c:.12g}" for c in mesh.vertices[k]) for k in face]
     gdf = tmp_path / "s.gdf"
     gdf.write_text("\n".join(rows) + "\n")
-    res = CliRunner().invoke(cli, ["added-mass", "--mesh", str(gdf), "--rho", "1",
+    res = CliRunner().invoke(cli, ["added-mass", "--mesh", str(gdf), "--rho", "1", "--allow-density",
                                    "--depth", "2"])
     assert res.exit_code == 0, res.stderr
     block = yaml.safe_load(res.stdout)
     assert block["relative_difference_A0"]["A33"] > 0 > block["relative_difference_A_inf"]["A33"]
-    study = CliRunner().invoke(cli, ["added-mass", "--mesh", str(gdf), "--rho", "1",
+    study = CliRunner().invoke(cli, ["added-mass", "--mesh", str(gdf), "--rho", "1", "--allow-density",
                                      "--depth-study", "2", "5", "10"])
     assert study.exit_code == 0, study.stderr
     assert yaml.safe_load(study.stdout)["converged_depth_m"] in (5.0, 10.0)
-    usage = CliRunner().invoke(cli, ["added-mass", "--depth", "2", "--rho", "1"])
+    usage = CliRunner().invoke(cli, ["added-mass", "--depth", "2", "--rho", "1", "--allow-density"])
     assert usage.exit_code == 2

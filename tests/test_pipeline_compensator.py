@@ -76,7 +76,7 @@ def test_bad_designs(kwargs, match):
 
 
 def test_cli_golden_and_refusal(tmp_path):
-    res = CliRunner().invoke(cli, ["compensate", *PAPER, "--target-linear", "1.8"])
+    res = CliRunner().invoke(cli, ["compensate", *PAPER, "--target-linear", "1.8", "-o", "-"])
     assert res.exit_code == 0, res.stderr
     block = yaml.safe_load(res.stdout)["compensator"]["yaw"]
     assert block["delta"]["range"] == pytest.approx([0.0197, 0.4265])
@@ -101,13 +101,13 @@ def test_cli_with_a_spec_and_bad_input(tmp_path):
                              "-o", str(spec), "-q"])
     before = spec.read_text()
     ok = CliRunner().invoke(cli, ["compensate", str(spec), "--dof", "yaw", "--range", "-4", "4",
-                                  "--target-linear", "1.2", "--model", "starccm"])
+                                  "--target-linear", "1.2", "--model", "starccm", "-o", "-"])
     assert ok.exit_code == 0 and spec.read_text() == before       # SPEC only read
     assert yaml.safe_load(ok.stdout)["compensator"]["yaw"]["source"]["model"] == "starccm"
     cases = [
         (["--dof", "pitch", "--model", "starccm"], "no damping nominal for pitch"),
         (["--dof", "yaw", "--model", "nope"], "no damping source named 'nope'"),
-        (["--dof", "yaw"], "exactly one of --model"),
+        (["--dof", "yaw"], "exactly one of --source"),
     ]
     for extra, match in cases:
         res = CliRunner().invoke(cli, ["compensate", str(spec), "--range", "-4", "4",

@@ -8,6 +8,7 @@ convention; the default), ``x-aft`` (z up), or ``fossen`` (z down).
 """
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -45,7 +46,13 @@ def read_mesh(path: str, mesh_units: str | None) -> tuple[SolverMesh, tuple[str,
     cpt = _capytaine()
     try:
         kw = {"file_format": "nemoh"} if suffix == ".dat" else {}
-        loaded = cpt.load_mesh(path, **kw)
+        # meshio tells ASCII from binary STL by computing the size a binary file of the
+        # header's triangle count would have: on an ASCII file that count is text read as
+        # an integer, the product overflows and numpy warns "overflow encountered in scalar
+        # multiply" about a file that is read correctly.  Nothing to tell the user.
+        with np.errstate(over="ignore"), warnings.catch_warnings():
+            warnings.filterwarnings("ignore", "overflow encountered", RuntimeWarning)
+            loaded = cpt.load_mesh(path, **kw)
     except Exception as exc:        # capytaine/meshio raise many types; the cause is kept
         raise ParseError(f"cannot read the mesh: {exc}", path,
                          hint="formats: GDF, Nemoh .dat, STL and what meshio reads") from None
@@ -57,23 +64,16 @@ def read_mesh(path: str, mesh_units: str | None) -> tuple[SolverMesh, tuple[str,
 def source_from_mesh(path: str, opts: AddedMassOptions, mesh_units: str | None,
                      mesh_axes: str = "x-forward", symmetry: str = "detect",
                      write_wamit: str | None = None, progress=None) -> AddedMassSource:
-    """``progress(message)`` is told before and after the solve (it can take minutes)."""
-    import time
-
+    """``progress`` (a :mod:`auvmodel.pipeline.core.progress` reporter) follows the solve,
+    which can take minutes."""
     from auvmodel.pipeline.added_mass.bem.solver import solve
     if opts.rho is None:
         raise AuvModelError("the fluid density is needed to solve for added mass",
                             hint="give --rho (e.g. 1025 for sea water)")
     mesh, planes, fmt = read_mesh(path, mesh_units)
-    if progress:
-        progress(f"solving {path}: {len(mesh.faces)} panels"
-                 + (f", declared symmetry {'+'.join(planes)}" if planes else ""))
-    start = time.perf_counter()
+    label = f"solving {path}" + (f" (declared symmetry {'+'.join(planes)})" if planes else "")
     result = solve(mesh, opts.rho, (0.0, 0.0, 0.0),
-                   "declared" if planes else symmetry, planes)
-    if progress:
-        progress(f"solved in {time.perf_counter() - start:.1f} s (symmetry: "
-                 f"{result.symmetry})")
+                   "declared" if planes else symmetry, planes, progress=progress, label=label)
     a_mesh = result.added_mass
     if write_wamit:
         # ULEN 1 m unless given: the file's numbers are then plainly A / rho

@@ -64,6 +64,24 @@ STATEMENTS = (
     "square sections only",
     "each part moved to the reference point with H(r)^T A H(r) (Fossen 2021 eq. 7.18)",
 )
+# which statement is about what: a statement is made (and warned) only when its subject is
+# in the file; ``None`` marks a statement of method, recorded but not warned about
+_ABOUT = {STATEMENTS[0]: "several parts", STATEMENTS[1]: "cylinder", STATEMENTS[2]: None,
+          STATEMENTS[3]: "sphere", STATEMENTS[4]: "never", STATEMENTS[5]: None}
+_SUBJECT = {STATEMENTS[2]: "spheroid", STATEMENTS[5]: "several parts"}
+
+
+def statements_for(kinds: list[str]) -> tuple[str, ...]:
+    """The statements that concern the parts present (kinds: one entry per part)."""
+    present = set(kinds) | ({"several parts"} if len(kinds) > 1 else set())
+    return tuple(st for st in STATEMENTS
+                 if (_ABOUT[st] or _SUBJECT.get(st)) in present)
+
+
+def assumptions_for(kinds: list[str]) -> tuple[str, ...]:
+    """The statements that are assumptions (neglected terms) about the parts present: the
+    ones a user is warned about."""
+    return tuple(st for st in statements_for(kinds) if _ABOUT[st] is not None)
 
 
 @dataclass(frozen=True, eq=False)
@@ -120,7 +138,21 @@ class PrimitivesEstimate:
     def as_source(self, name: str = "primitives"):
         """The estimate as an added-mass source, for the usual source comparison."""
         from auvmodel.pipeline.added_mass.sources import AddedMassSource
-        return AddedMassSource(name, self.matrix, self.as_block(), self.statements)
+        return AddedMassSource(name, self.matrix, self.as_block(), self.assumptions)
+
+    @property
+    def assumptions(self) -> tuple[str, ...]:
+        """The neglected terms that concern the parts present (warned about)."""
+        return assumptions_for([p.type for p in self.parts])
+
+    def at_density(self, rho: float) -> "PrimitivesEstimate":
+        """The same shapes in a fluid of density ``rho``: every entry is ρ times a geometric
+        factor, so the matrix scales by ρ/ρ_file exactly."""
+        k = rho / self.rho
+        parts = tuple(Part(p.name, p.type, p.centre, p.axis, p.dimensions, p.local * k,
+                           p.at_reference * k) for p in self.parts)
+        return PrimitivesEstimate(float(rho), self.matrix * k, parts, self.statements,
+                                  self.warnings, self.path)
 
 
 def local_matrix(kind: str, dims: dict, rho: float) -> np.ndarray:
@@ -193,7 +225,9 @@ def estimate(parts: list[dict], rho: float, path: str | None = None) -> Primitiv
         notes.append(msg)
         warnings.warn(msg, AssumptionWarning, stacklevel=2)
     total = sum((p.at_reference for p in out), np.zeros((6, 6)))
-    return PrimitivesEstimate(float(rho), total, tuple(out), STATEMENTS, tuple(notes), path)
+    kinds = [p.type for p in out]
+    return PrimitivesEstimate(float(rho), total, tuple(out), statements_for(kinds),
+                              tuple(notes), path)
 
 
 def primitives_added_mass(path: str | Path, text: str | None = None) -> PrimitivesEstimate:

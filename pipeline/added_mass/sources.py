@@ -22,6 +22,8 @@ import numpy as np
 from auvmodel.parsers import registry
 from auvmodel.parsers.errors import AuvModelError, ConventionError
 from auvmodel.parsers.matrix import FOSSEN_BODY, WAMIT_ZUP, Matrix6
+from auvmodel.parsers.plausibility import check_not_negative
+from auvmodel.parsers.records import DOFS
 from auvmodel.parsers.wamit_records import HydroCoefficients
 
 from auvmodel.pipeline.vehicle import matrix_checks as mc
@@ -72,21 +74,26 @@ def _body_block(values: np.ndarray, body: int, path: str) -> np.ndarray:
     return np.array(values[k:k + 6, k:k + 6], float)
 
 
+#: the command line's letters for the axes names used here
+AXES_LETTERS = {"fossen": "FRD", "x-forward": "FLU", "x-aft": "BRU"}
+
+
 def _axes_for(frame: str, opts: AddedMassOptions, path: str) -> str:
     if frame == FOSSEN_BODY:
         if opts.axes not in (None, "fossen"):
-            raise ConventionError(f"the file is in Fossen axes but --axes says {opts.axes}", path)
+            raise ConventionError(f"the file is in Fossen axes (FRD) but --axes says "
+                                  f"{AXES_LETTERS.get(opts.axes, opts.axes)}", path)
         return "fossen"
     if frame == WAMIT_ZUP:
         if opts.axes == "fossen":
             raise ConventionError("a WAMIT file is in z-up axes, not Fossen's", path,
-                                  hint="use --axes x-forward or x-aft for it (add MCC "
+                                  hint="use --axes FLU or BRU for it (add MCC "
                                        "files of another frame in a second command)")
         return opts.axes or "x-forward"
     if opts.axes is None:
         raise ConventionError("the file does not say which axes its matrix is in", path,
-                              hint="state them with --axes fossen | x-forward | x-aft "
-                                   "(the last two: z up, as WAMIT)")
+                              hint="state them with --axes FRD | FLU | BRU (Fossen's; "
+                                   "x forward, z up, as WAMIT; x aft, z up)")
     return opts.axes
 
 
@@ -115,7 +122,9 @@ def checks_block(a: np.ndarray, threshold: float) -> dict:
     return {"symmetry": {"worst_pair": list(sym.worst_pair),
                          "worst_relative_percent": 100 * sym.worst_relative,
                          "threshold_percent": 100 * threshold, "flagged": sym.flagged,
-                         "measure": "|a_ij - a_ji| / sqrt(|a_ii a_jj|)"},
+                         "measure": "|a_ij - a_ji| / sqrt(|a_ii a_jj|), or / ||M||_F where "
+                                    "a_ii or a_jj is negligible (below 1e-3 of the largest "
+                                    "diagonal entry of its kind)"},
             "positive_definite": pd.positive_definite,
             # the verdict with the tolerance of matrix_checks.mass_check (exports' rule)
             "definiteness": mc.classify(a)[0], "definiteness_rtol": mc.PD_RTOL,
@@ -167,6 +176,12 @@ def source_from_file(path: str, opts: AddedMassOptions) -> AddedMassSource:
     else:
         raise AuvModelError(f"format '{fmt.name}' holds no added-mass matrix", path)
     raw = _body_block(matrix6.values, opts.body, path)
+    for k in range(6):            # a diagonal added mass below zero is not a deep hull's
+        check_not_negative(raw[k, k], f"{opts.source or os.path.splitext(os.path.basename(path))[0]} "
+                           f"A{k + 1}{k + 1} ({DOFS[k]})", path,
+                           hint="check the file's sign convention (MCC derivative form: "
+                                "--negative), the frequency used (a hull near the free "
+                                "surface can have negative values at some periods)")
     axes = _axes_for(matrix6.frame, opts, path)
     a, conv = _to_spec_frame(raw, axes, opts.origin_at)
     discarded = None

@@ -23,6 +23,8 @@ from typing import Any, Callable
 
 from auvmodel.parsers.errors import AuvModelError, ParseError
 
+from auvmodel.pipeline.core.cluster import connect
+
 from auvmodel.pipeline.build.batch_report import (BAD_INPUT, FAILED, GATE_FAILED, INTERNAL, OK,
                                                   BatchResult, JobResult, jsonable)
 
@@ -48,8 +50,9 @@ def run_batch(jobs: list[Job], jobs_n: int = 1,
     ``progress(done, total, result)`` is called in this process as each job ends (in
     completion order); the results are always in job order.
     """
-    if jobs_n < 1:
-        raise ValueError("jobs_n must be at least 1")
+    if not isinstance(jobs_n, int) or isinstance(jobs_n, bool) or jobs_n < 1:
+        raise AuvModelError(f"the number of worker processes must be a whole number >= 1, "
+                            f"not {jobs_n!r}", hint="give --jobs 1 or more")
     names = [j.name for j in jobs]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
@@ -91,7 +94,7 @@ def _run_on_dask(jobs, scheduler, results, progress) -> None:
         raise AuvModelError("running on a cluster needs dask.distributed",
                             hint="install the dist extra: pip install 'auvmodel[dist]'") from None
     own = not isinstance(scheduler, Client)
-    client = Client(scheduler) if own else scheduler
+    client = connect(Client, scheduler) if own else scheduler
     try:
         futures = client.map(run_job, jobs, key=[f"auvmodel-{j.name}" for j in jobs],
                              pure=False)

@@ -7,14 +7,17 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 
+from auvmodel.parsers.plausibility import allowing
 from auvmodel.parsers.errors import AuvModelError
 
 from auvmodel.pipeline.core import spec as specs
+from auvmodel.pipeline.core.progress import Reporter, Task
 from auvmodel.pipeline.stages import damping_merge
 from auvmodel.pipeline.core.atomic import write_atomic
 from auvmodel.pipeline.build.manifest import Manifest, read_manifest
 from auvmodel.pipeline.build import build_thrusters
 from auvmodel.pipeline.build.manifest_schema import AM_FILE
+from auvmodel.pipeline.build.outdir import StagedFolder, refuse_input_inside, staged_folder
 
 AM_KEYS = set(AM_FILE.allowed) - {"file", "uncertainty_percent"}   # AddedMassOptions
 
@@ -49,7 +52,7 @@ def _rigid_body(m: Manifest, spec: dict, command: str) -> dict:
             dimensions=rb.get("dimensions"), tolerances=rb.get("tolerances"))
 
 
-def _added_mass(m: Manifest, spec: dict, command: str) -> dict:
+def _added_mass(m: Manifest, spec: dict, command: str, progress=None) -> dict:
     from auvmodel.pipeline.added_mass.sources import AddedMassOptions, source_from_file
     from auvmodel.pipeline.stages.added_mass_spec import update_spec
     from auvmodel.pipeline.stages.added_mass import primitives_source
@@ -72,7 +75,8 @@ def _added_mass(m: Manifest, spec: dict, command: str) -> dict:
                 sources.append(source_from_mesh(m.file(item["mesh"], "added_mass", i),
                                                 mesh_opts, item.get("mesh_units"),
                                                 item.get("mesh_axes", "x-forward"),
-                                                item.get("symmetry", "detect")))
+                                                item.get("symmetry", "detect"),
+                                                progress=progress))
             else:
                 sources.append(source_from_file(m.file(item["file"], "added_mass", i, "file"),
                                                 AddedMassOptions(**opts)))
@@ -184,26 +188,43 @@ def evaluate_gates(spec: dict, gates: dict) -> list[dict]:
     return out
 
 
-def build(manifest_path: str, outdir: str, command: str, force_exports: bool = False
-          ) -> BuildResult:
+# what the progress names as each part of a build ends
+BUILD_STAGES = ("rigid body", "added mass", "damping", "coupling, thrusters, compensator",
+                "plots, study, exports, report")
+
+
+def build(manifest_path: str, outdir: str, command: str, force_exports: bool = False,
+          progress: Reporter | None = None) -> BuildResult:
     """Every stage of a manifest; the exports only when every gate passed (or
-    ``force_exports``: then they are written beside the failing report, which says so)."""
+    ``force_exports``: then they are written beside the failing report, which says so).
+    ``progress`` is told each stage as it ends, and follows the BEM solves inside them.
+
+    The outputs replace ``outdir`` as one set, all or nothing, with the folder's other
+    files carried over (``outdir.staged_folder``)."""
+    refuse_input_inside(manifest_path, Path(outdir))
     m = read_manifest(manifest_path)
     fluid = m.data.get("fluid") or {}
     rp = m.data.get("reference_point")
-    ref = None if rp is None else {"name": rp.get("name", "CO"),
+    ref = None if rp is None else {"name": rp.get("name", specs.DEFAULT_REFERENCE_NAME),
                                    "position": list(map(float, rp.get("position", [0, 0, 0]))),
                                    "assumed": False, "note": f"from {m.path}"}
     spec = specs.new_spec(m.name, fluid.get("rho"), fluid.get("g"), ref)
     caught = []
-    with warnings.catch_warnings(record=True) as record:
+    with warnings.catch_warnings(record=True) as record, allowing(     # the manifest's words
+            density=bool(fluid.get("allow_density")),
+            negative=bool(m.data.get("allow_negative"))):
         warnings.simplefilter("always")
+        tracker = Task(progress, f"build {m.name}", total=len(BUILD_STAGES))
         spec = _rigid_body(m, spec, command)
-        spec = _added_mass(m, spec, command)
+        tracker.advance(note=BUILD_STAGES[0])
+        spec = _added_mass(m, spec, command, progress)
+        tracker.advance(note=BUILD_STAGES[1])
         spec = _damping(m, spec, command)
+        tracker.advance(note=BUILD_STAGES[2])
         spec = _coupling(m, spec, command)
         spec = build_thrusters.put(m, spec, command)      # before the compensator's limit
         spec = _compensator(m, spec, command)
+        tracker.advance(note=BUILD_STAGES[3])
     caught = [str(w.message) for w in record]
     # every re-merge of a stage warns about the sources it had then; the report and the
     # terminal keep the verdict on the final sources only
@@ -211,8 +232,20 @@ def build(manifest_path: str, outdir: str, command: str, force_exports: bool = F
     caught += [f"damping {dof}: {e['margin']['disagreement']['note']}"
                for dof, e in spec.get("damping", {}).items()
                if ((e.get("margin") or {}).get("disagreement") or {}).get("flagged")]
-    out = Path(outdir)
-    out.mkdir(parents=True, exist_ok=True)
+    for p in m.inputs:                     # before any output: the swap would replace them
+        refuse_input_inside(p, Path(outdir))
+    with staged_folder(outdir, [manifest_path, *m.inputs]) as folder:
+        result = _write_outputs(m, spec, folder, caught, force_exports, progress)
+    tracker.advance(note=BUILD_STAGES[4])
+    tracker.finish("built")
+    return result
+
+
+def _write_outputs(m: Manifest, spec: dict, folder: StagedFolder, caught: list[str],
+                   force_exports: bool, progress=None) -> BuildResult:
+    """Plots, study, exports, spec and report into the staging folder; the paths returned
+    are where they will be once the folder is swapped in."""
+    out = folder.stage
     files = []
     spec_path = out / f"{_slug(m.name)}.yaml"
     plots = []
@@ -228,16 +261,16 @@ def build(manifest_path: str, outdir: str, command: str, force_exports: bool = F
     study = None
     if m.data.get("uncertainty"):
         from auvmodel.pipeline.build.quality import run_manifest_study
-        study = run_manifest_study(m, spec, out, _slug(m.name))
+        study = run_manifest_study(m, spec, out, _slug(m.name), progress)
         files += study[1]
     gates = evaluate_gates(spec, m.data.get("gates") or {})
     gates += build_thrusters.gates(m, spec)
     passed = all(g["passed"] for g in gates)
+    folder.claims.update(p.name for p in _export_paths(m, folder.final))
     if m.data.get("exports") and not (passed or force_exports):
-        # a file left from an earlier run would look like this model's export
-        stale = [p for p in _export_paths(m, out) if p.exists()]
-        for p in stale:
-            p.unlink()
+        # an earlier run's export would look like this model's: the new set has none
+        stale = [p for p in _export_paths(m, folder.final)
+                 if p.exists() and folder.replaced(p.name)]
         caught.append("exports not written: a quality gate failed (build --force-exports "
                       "writes them anyway)" + (f"; removed the earlier "
                       f"{', '.join(p.name for p in stale)}" if stale else ""))
@@ -251,8 +284,9 @@ def build(manifest_path: str, outdir: str, command: str, force_exports: bool = F
     write_atomic(spec_path, specs.dump(spec))
     report = out / f"{_slug(m.name)}_report.md"
     write_atomic(report, markdown_report(spec, gates, plots, caught, m, study))
-    return BuildResult(str(spec_path), str(report), tuple(files + plots), tuple(gates),
-                       tuple(caught))
+    final = folder.final_path
+    return BuildResult(final(spec_path), final(report), tuple(map(final, files + plots)),
+                       tuple(gates), tuple(caught))
 
 
 def _slug(name: str) -> str:
@@ -318,9 +352,13 @@ SUFFIX = {"gz-sim": ".sdf", "uuv": "_uuv.urdf.xacro", "mss-mat": ".mat", "json":
 
 def _export_paths(m: Manifest, out: Path) -> list[Path]:
     paths = []
-    for item in m.data.get("exports") or []:
+    for i, item in enumerate(m.data.get("exports") or []):
         kind = item if isinstance(item, str) else item["kind"]
         name = item.get("file") if isinstance(item, dict) else None
+        if name is not None and (Path(str(name)).name != str(name) or name in (".", "..")):
+            raise m.doc.error(f"export file {name!r} is not a plain file name: the exports "
+                              "go into --outdir, which build writes as one set",
+                              "exports", i, "file", hint="give a name such as vehicle.sdf")
         paths.append(out / (name or f"{_slug(m.name)}{SUFFIX[kind]}"))
         if kind == "uuv":
             from auvmodel.pipeline.exports.uuv import default_params_path

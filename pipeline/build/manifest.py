@@ -50,12 +50,14 @@ class Manifest:
     name: str
     base: Path
     data: dict = field(default_factory=dict)
+    inputs: list = field(default_factory=list)        # every file the stages read (build)
 
     def file(self, raw: str, *keys) -> str:
         p = (self.base / str(raw)).resolve()
         if not p.exists():
             raise self.doc.error(f"'{raw}' does not exist", *keys,
                                  hint="paths are relative to the manifest")
+        self.inputs.append(str(p))
         return str(p)
 
     def line(self, *keys) -> int:

@@ -8,6 +8,7 @@ the command it stands for (``--rho``, ``--model NAME``) read in manifest words.
 from __future__ import annotations
 
 from auvmodel.parsers import schema
+from auvmodel.parsers.plausibility import check_density
 from auvmodel.parsers.yamlfile import Located
 
 from auvmodel.pipeline.exports import KINDS as EXPORT_KINDS
@@ -54,10 +55,12 @@ def _compensator(doc, raw, out, keys):
 FLUID = Section("fluid", (
     Key("rho", POS, "density of the fluid the spec is for", "kg/m^3"),
     Key("g", POS, "acceleration of gravity (weight and buoyancy)", "m/s^2"),
+    Key("allow_density", Bool(), "accept densities outside water (990-1050 kg/m^3) here and "
+        "on the sources (another fluid); refused otherwise", default=False),
 ), "the spec's fluid; a mesh source inherits rho")
 
 REFERENCE = Section("reference_point", (
-    Key("name", Str(), "name of the point", default="CO"),
+    Key("name", Str(), "name of the point", default="origin"),
     Key("position", XYZ, "position of the point in body axes", "m", default=[0.0, 0.0, 0.0]),
 ), "the point every matrix and moment is taken about")
 
@@ -143,7 +146,8 @@ AM_PRIMITIVES = Section("added_mass[] (primitives)", (
         "(±, percent of the entry), widening the span of the sources", "%", shown="0"),
 ), "a first guess from primitive shapes", command="added-mass")
 
-_DAMPING_FLAGS = {"--spec-rho": "`fluid.rho`", "--reference-point": "`reference_point:`",
+_DAMPING_FLAGS = {"--spec-rho": "`fluid.rho`", "--input-rho": "`rho:` in the sweep file",
+                  "--rho": "`fluid.rho`", "--reference-point": "`reference_point:`",
                   "--force-unconverged": "`force: true` on the run in the sweep file"}
 
 DAMPING_FILE = Section("damping[] (file)", (
@@ -210,7 +214,9 @@ COMPENSATOR = Section("compensator", (
 ), "the nonlinear compensator (Yang et al. 2015)", _compensator, "compensate",
     {"--range LOW HIGH": "`range: [LOW, HIGH]`",
      "--model-coeffs LIN QUAD": "`model_coeffs: [LIN, QUAD]`",
-     "--model NAME": "`model: NAME`", "pass --warn-limits": "set `warn_limits: true`",
+     "--source NAME": "`model: NAME`", "--model NAME": "`model: NAME`",
+     "--torque-limit": "`limit:`",
+     "pass --warn-limits": "set `warn_limits: true`",
      "--nominal-coeffs LIN QUAD": "a damping nominal of the DOF"})
 
 OVERRIDE = Section("overrides.damping.DOF", (
@@ -327,7 +333,21 @@ COUPLING = Section("damping_matrix[]", (
 ), "one coupling damping term", command="build")
 
 
+def _densities(doc, out) -> None:
+    """Every density of the manifest within water's range, unless fluid.allow_density."""
+    fluid = out.get("fluid") or {}
+    allow = bool(fluid.get("allow_density"))
+    switch = "`allow_density: true` under `fluid:`"
+    check_density(fluid.get("rho"), "fluid.rho", doc.path, doc.line("fluid", "rho"), allow,
+                  switch)
+    for section in ("added_mass", "damping"):
+        for i, item in enumerate(out.get(section) or []):
+            check_density(item.get("rho"), f"{section}[{i}].rho", doc.path,
+                          doc.line(section, i, "rho"), allow, switch)
+
+
 def _root(doc, raw, out, keys):
+    _densities(doc, out)
     rho = (out.get("fluid") or {}).get("rho")
     for i, item in enumerate(out.get("added_mass") or []):
         if "mesh" in item and item.get("rho") is None and rho is None:
@@ -357,6 +377,8 @@ ROOT = Section("manifest", (
         "passes, unless build --force-exports)"),
     Key("gates", GATES, "quality gates"),
     Key("plots", Bool(), "write the damping plot", default=True),
+    Key("allow_negative", Bool(), "keep a fitted added mass or damping that comes out "
+        "negative (refused otherwise)", default=False),
 ), "a vehicle manifest", _root)
 
 SECTIONS = (ROOT, FLUID, REFERENCE, RIGID_BODY, AM_FILE, AM_MESH, AM_PRIMITIVES,

@@ -71,8 +71,9 @@ def margin_gates(spec: dict, gates: dict) -> list[dict]:
     return out
 
 
-def run_manifest_study(m, spec: dict, out: Path, slug: str):
-    """The manifest's ``uncertainty`` section as a study: (document, plot files)."""
+def run_manifest_study(m, spec: dict, out: Path, slug: str, progress=None):
+    """The manifest's ``uncertainty`` section as a study: (document, plot files);
+    ``progress`` follows the sampling."""
     from auvmodel.pipeline.stages.uncertainty import UncertaintyOptions, run, write_plots
     u = m.data.get("uncertainty")
     opts = UncertaintyOptions(
@@ -81,7 +82,8 @@ def run_manifest_study(m, spec: dict, out: Path, slug: str):
         dt=float(u.get("dt", 0.05)), steps=dict(u.get("steps") or {}),
         pid={d: list(g) for d, g in (u.get("pid") or {}).items()},
         sensitivity_samples=int(u.get("sensitivity_samples", 32)),
-        measure_next=int(u.get("measure_next", 3)), added_mass=u.get("added_mass", "all"))
+        measure_next=int(u.get("measure_next", 3)), added_mass=u.get("added_mass", "all"),
+        progress=progress)
     with m.stage("uncertainty"):
         doc, res = run(spec, opts)
     files = []

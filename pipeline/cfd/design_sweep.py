@@ -243,6 +243,19 @@ def _column(table: Table, selector: str | int) -> Column:
     return table.column(selector)
 
 
+def _finite(col: Column, table: Table) -> np.ndarray:
+    """A column's values, every one finite: an empty cell or an inf has no place in a fit."""
+    v = np.asarray(col.values, float)
+    bad = ~np.isfinite(v)
+    if bad.any():
+        i = int(np.argmax(bad))
+        what = "empty" if np.isnan(v[i]) else f"{v[i]:g}"
+        raise ParseError(f"column '{col.name}' is {what} in this row; a design sweep needs "
+                         "every value", table.path, table.line_of_row(i),
+                         hint="fill in the value or delete the row")
+    return v
+
+
 def _row_of(x: np.ndarray, value: float | None, default: int, table: Table, what: str) -> int:
     if value is None:
         return default % len(x)
@@ -301,13 +314,17 @@ def design_sweep(path: str | Path, *, parameter: str | int = 0,
                        f"{', '.join(repr(c.name) for c in varying)} both vary: a 2-D sweep "
                        "needs a 2-D fit, which is out of scope", path, table.header_line,
                        hint="split the table into one-parameter sweeps")
-    x = np.asarray(pcol.values, float)
+    x = _finite(pcol, table)
     results = []
     for q in qcols:
-        y = np.asarray(q.values, float)
+        y = _finite(q, table)
         fit = optimum = None
         if order is not None:
             fit = fit_polynomial(x, y, order, max_order, path, table.header_line)
+            if not (np.isfinite(fit.coefficients).all() and np.isfinite(fit.covariance).all()):
+                raise FitError(f"{q.name}: the polynomial fit overflows (values too large "
+                               "for double precision)", path, table.header_line,
+                               hint="check the units of the columns; rescale the values")
             optimum = _optimum(fit, x, goal)
             if optimum.at_boundary:
                 warnings.warn(f"{path}: {q.name}: {optimum.note}", FitWarning, stacklevel=2)

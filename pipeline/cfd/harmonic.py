@@ -36,7 +36,9 @@ def harmonic_fit(t: np.ndarray, y: np.ndarray, omega: float, phase: float = 0.0
     coef, *_ = np.linalg.lstsq(A, y, rcond=None)
     resid = y - A @ coef
     dof = max(len(t) - 3, 1)
-    cov = float(resid @ resid) / dof * np.linalg.inv(A.T @ A)
+    # pinv: a degenerate history (every sample at one phase) must reach the caller's checks
+    # of the amplitude and residual, not end in a singular-matrix error
+    cov = float(resid @ resid) / dof * np.linalg.pinv(A.T @ A)
     return coef, np.sqrt(np.diag(cov)), resid
 
 

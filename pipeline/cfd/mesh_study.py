@@ -145,6 +145,8 @@ class MeshStudy:
 
 
 def _dev(v: float, ref: float) -> float:
+    if ref == 0:                        # relative to zero: none when equal, else unbounded
+        return 0.0 if v == 0 else math.inf
     return abs(v - ref) / abs(ref) * 100.0
 
 
@@ -162,7 +164,15 @@ def celik(h: tuple[float, float, float], f: tuple[float, float, float], *,
         notes.append(msg)
         warnings.warn(msg, FitWarning, stacklevel=3)
     (h1, h2, h3), (f1, f2, f3) = h, f
+    for k, (hk, fk) in enumerate(zip(h, f)):
+        if not (math.isfinite(hk) and math.isfinite(fk) and hk > 0):
+            raise FitError(f"mesh size {hk:g} and value {fk:g} must be finite (and the size "
+                           "positive)", path, lines[k], hint="repair the row or drop it")
     r21, r32 = h2 / h1, h3 / h2
+    if not (r21 > 1 and r32 > 1 and math.isfinite(r21) and math.isfinite(r32)):
+        raise FitError(f"the three finest meshes are not refined in steps ({measure}: "
+                       f"ratios {r21:.6g}, {r32:.6g})", path, lines[0],
+                       hint="each mesh must be finer than the next")
     e21, e32 = f2 - f1, f3 - f2
     if e21 == 0 or e32 == 0:
         raise FitError(f"two of the three finest meshes give the same value ({measure}); "
@@ -183,8 +193,11 @@ def celik(h: tuple[float, float, float], f: tuple[float, float, float], *,
     p, it = abs(ratio) / ln21, 0
     if not math.isclose(r21, r32, rel_tol=1e-12):
         for it in range(1, max_iter + 1):
-            arg = (r21 ** p - s) / (r32 ** p - s)
-            if arg <= 0:
+            try:
+                arg = (r21 ** p - s) / (r32 ** p - s)
+            except (OverflowError, ZeroDivisionError):
+                break                   # the order ran off: judged below
+            if arg <= 0 or not math.isfinite(arg):
                 break
             new = abs(ratio + math.log(arg)) / ln21
             if abs(new - p) < tol * max(1.0, p):
@@ -204,11 +217,19 @@ def celik(h: tuple[float, float, float], f: tuple[float, float, float], *,
             used = formal_order
         else:
             fs = 3.0
-    rp = r21 ** used
-    f_ext = (rp * f1 - f2) / (rp - 1.0)
-    e_a = abs((f1 - f2) / f1)
-    e_ext = abs((f_ext - f1) / f_ext)
-    gci = fs * e_a / (rp - 1.0)
+    try:
+        rp = r21 ** used
+        f_ext = (rp * f1 - f2) / (rp - 1.0)
+        e_a = abs((f1 - f2) / f1)
+        e_ext = abs((f_ext - f1) / f_ext)
+        gci = fs * e_a / (rp - 1.0)
+    except (OverflowError, ZeroDivisionError):
+        gci = math.nan
+    if not (math.isfinite(gci) and math.isfinite(used) and used > 0):
+        raise FitError(f"the Richardson extrapolation is undefined here ({measure}: observed "
+                       f"order {observed:.3g}, values {f1:g}, {f2:g}, {f3:g})", path, lines[0],
+                       hint="the three finest meshes do not converge (oscillation or a zero "
+                            "value); add finer meshes, or report the spread instead")
     return Richardson(tuple(lines), (h1, h2, h3), (f1, f2, f3), r21, r32, convergence,
                       observed, used, formal_order, fs, f_ext, 100 * e_a, 100 * e_ext,
                       100 * gci, it, measure)

@@ -152,6 +152,21 @@ class PmmResult:
 
 # --------------------------------------------------------------------------- columns
 
+MIN_SAMPLES = 16      # fewer time steps cannot show a period, let alone two
+
+
+def _require_finite(values: np.ndarray, table: Table, path: str, what: str,
+                    rows: np.ndarray | None = None) -> None:
+    """Refuse a NaN or inf in a history the harmonic fits use, naming its file line."""
+    bad = ~np.isfinite(values)
+    if bad.any():
+        k = int(np.argmax(bad))
+        row = int(rows[k]) if rows is not None else k
+        raise ParseError(f"{what} is {values[k]:g} here; the harmonic fit needs every "
+                         "sample", path, table.line_of_row(row),
+                         hint="repair the row, or cut the history before it")
+
+
 def _time_column(table: Table, path: str) -> np.ndarray:
     if table.x_kind != "time":
         raise ParseError(f"the first column '{table.x.header}' is not a time", path,
@@ -171,8 +186,10 @@ def _force_columns(table: Table, forces, path: str) -> list[tuple[str, Column]]:
                 dof = column_dof(c)
                 if dof is None:
                     raise ParseError(f"cannot tell which DOF force column '{c.name}' is", path,
-                                     c.line, hint="name it Fx, Fy, Fz, Mx, My or Mz, or pass "
-                                                  "forces={'heave': 'column'}")
+                                     c.line, hint="name it Fx, Fy, Fz, Mx, My or Mz (or put "
+                                                  "the DOF in its name: 'Heave Force: Force "
+                                                  "(N)'), or choose it with --force-column "
+                                                  f"DOF='{c.name}'")
                 out.append((dof, c))
     else:
         for dof, sel in dict(forces).items():
@@ -293,10 +310,16 @@ def _one_run(path, mpath, motion, motion_column, forces, a_given, f_given, f_uni
             raise ParseError(f"time {tm[i]:g} s differs from the force history's {t[i]:g} s: "
                              "different time bases", mpath, mtable.line_of_row(i),
                              hint="resample both histories onto one time base")
+    if len(t) < MIN_SAMPLES:
+        raise FitError(f"{len(t)} time step(s); a forced-oscillation history needs at least "
+                       f"{MIN_SAMPLES}", path, table.line_of_row(len(t) - 1) if len(t)
+                       else table.header_line, hint="export the whole history")
+    _require_finite(t, table, path, "time")
     mcol = _motion_column(mtable, motion, motion_column, mpath or path)
     xi = None
     if mcol is not None:
         xi = mcol.si(mpath or path, _MOTION_DIMENSIONS)
+        _require_finite(xi, mtable, mpath or path, f"motion '{mcol.name}'")
     omega_given = None
     if f_given is not None:
         omega_given = float(f_given) * (2 * np.pi if f_unit == "Hz" else 1.0)
@@ -355,6 +378,7 @@ def _one_run(path, mpath, motion, motion_column, forces, a_given, f_given, f_uni
     coefs = []
     for dof, col in _force_columns(table, forces, path):
         f = col.si(path, FORCE_DIMENSIONS)
+        _require_finite(f[keep], table, path, f"force '{col.name}'", keep)
         c, s, resid = harmonic_fit(t[keep], f[keep], omega, phase)
         rms = float(np.sqrt(np.mean(resid ** 2)))
         hf = HarmonicFit(float(c[0]), float(c[1]), float(c[2]), tuple(float(v) for v in s),

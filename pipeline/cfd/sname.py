@@ -7,6 +7,7 @@ motion) and :mod:`.steady` (steady straight-line and drift runs).
 """
 from __future__ import annotations
 
+import re
 from typing import Literal
 
 import numpy as np
@@ -29,12 +30,19 @@ def rotational(dof: str) -> int:
 
 
 def column_dof(col: Column) -> str | None:
-    """The DOF a force or moment column is for, by its name (Fx … Mz, X … N), or None."""
+    """The DOF a force or moment column is for, by its name, or None.
+
+    The whole name first (``Fx`` … ``Mz``, ``X`` … ``N``, ``surge`` …); else, as every other
+    table reader does (damping sweeps), the words of the name: a STAR-CCM+ monitor export
+    names its columns ``"<Monitor>: <Report> (<unit>)"``, e.g. ``Fy Monitor: Force`` (sway)
+    or ``Heave Force: Force`` — the DOF when exactly one DOF's alias is among the words."""
     name = col.name.strip().lower()
     for dof, aliases in FORCE_ALIASES.items():
         if name in aliases or name == dof:
             return dof
-    return None
+    words = set(re.findall(r"[a-z]+", name))
+    hits = [dof for dof, aliases in FORCE_ALIASES.items() if words & set(aliases)]
+    return hits[0] if len(hits) == 1 else None
 
 
 def nondim_factors(force_dof: str, motion: str, system: Nondim, rho, length, speed,

@@ -115,6 +115,14 @@ def steady_coefficients(path: str | Path, *, force: str, terms: Sequence[str],
             col = col * (np.abs(vel[letter]) if absolute else vel[letter])
         cols.append(col)
     A = np.column_stack(cols)
+    for values, what in ((y, f"force '{fcol.name}'"), *((A[:, k], f"term '{t}'")
+                                                        for k, t in enumerate(terms))):
+        bad = ~np.isfinite(values)
+        if bad.any():
+            i = int(np.argmax(bad))
+            raise ParseError(f"{what} is {values[i]:g} in this run; the fit needs every value",
+                             path, table.line_of_row(i),
+                             hint="repair the row or delete the run")
     n, p = A.shape
     if n <= p:
         raise FitError(f"{n} runs cannot fit {p} terms with a residual", path,

@@ -159,7 +159,7 @@ def design(dof: str, nominal: Coeffs, model: Coeffs, speed_range: tuple[float, f
     limits = None
     if tau_max is not None:
         if tau_max <= 0:
-            raise CompensatorError("--limit must be positive [N or N·m]")
+            raise CompensatorError("--torque-limit must be positive [N or N·m]")
         limits = _limits(d_la, nominal, model, s_lo, s_hi, bound, tau_max)
     return Compensator(dof, float(d_la), tuple(map(float, speed_range)), nominal, model,
                        (d_lo, d_hi), (i_lo, i_hi), bound, 100.0 * bound / d_la, rec, half,

@@ -146,13 +146,21 @@ def _evaluate_chunk(args) -> dict:
 
 
 def run_rows(vehicle: Vehicle, pset: ParameterSet, values: np.ndarray, man: Manoeuvre,
-             chunk: int = 2000, scheduler=None) -> dict:
+             chunk: int = 2000, scheduler=None, tracker=None) -> dict:
     """:func:`evaluate` over all rows in chunks of ``chunk``; with ``scheduler`` (an address
-    or a dask.distributed Client) the chunks run on that cluster (extra ``dist``)."""
+    or a dask.distributed Client) the chunks run on that cluster (extra ``dist``).
+    ``tracker`` (a :class:`auvmodel.pipeline.core.progress.Task`) advances by the rows of
+    each chunk as it ends."""
     values = np.atleast_2d(values)
     parts = [(vehicle, pset, values[s:s + chunk], man) for s in range(0, len(values), chunk)]
+
+    def counted(part):
+        out = _evaluate_chunk(part)
+        if tracker is not None:
+            tracker.advance(len(part[2]))
+        return out
     if scheduler is None:
-        results = [_evaluate_chunk(p) for p in parts]
+        results = [counted(p) for p in parts]
     else:
         try:
             from dask.distributed import Client
@@ -161,9 +169,12 @@ def run_rows(vehicle: Vehicle, pset: ParameterSet, values: np.ndarray, man: Mano
                                 hint="install the dist extra: pip install 'auvmodel[dist]'"
                                 ) from None
         own = not isinstance(scheduler, Client)
-        client = Client(scheduler) if own else scheduler
+        from auvmodel.pipeline.core.cluster import connect
+        client = connect(Client, scheduler) if own else scheduler
         try:
             results = client.gather(client.map(_evaluate_chunk, parts, pure=False))
+            if tracker is not None:
+                tracker.advance(len(values))
         finally:
             if own:
                 client.close()

@@ -23,6 +23,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from auvmodel.pipeline.core.progress import Task
 from auvmodel.pipeline.vehicle.plant import Vehicle
 from auvmodel.pipeline.vehicle.uncertain import ParameterSet
 from auvmodel.pipeline.control import sobol
@@ -43,6 +44,7 @@ class StudyOptions:
     measure_next: int = 5                  # parameters re-evaluated with a halved interval
     chunk: int = 2000
     scheduler: object = None
+    progress: object = None                # a pipeline.core.progress reporter, or None
 
 
 @dataclass(frozen=True, eq=False)
@@ -102,7 +104,11 @@ def run_study(vehicle: Vehicle, pset: ParameterSet, man: Manoeuvre,
     blocks = [u0[None], unit, *( [corners] if corners is not None else []),
               np.array(swing).reshape(-1, d)]
     rows = np.concatenate(blocks)
-    series_run = run_rows(vehicle, pset, pset.scale(rows), man, opts.chunk, opts.scheduler)
+    sobol_rows = opts.sensitivity_samples * (d + 2) if opts.sensitivity_samples > 0 and d else 0
+    next_rows = min(opts.measure_next, d) * len(unit) if sobol_rows else 0
+    tracker = Task(opts.progress, "sampling", total=len(rows) + sobol_rows + next_rows)
+    series_run = run_rows(vehicle, pset, pset.scale(rows), man, opts.chunk, opts.scheduler,
+                          tracker)
     n_eval = len(rows)
     cut = np.cumsum([len(b) for b in blocks])
     part = lambda s, e: {k: (v if k in ("t", "w") else v[s:e])  # noqa: E731
@@ -120,7 +126,7 @@ def run_study(vehicle: Vehicle, pset: ParameterSet, man: Manoeuvre,
         scalar = replace(man, series=False)
         a, b = sobol_pair(d, opts.sensitivity_samples, opts.seed + 1)
         y = run_rows(vehicle, pset, pset.scale(sobol.saltelli_design(a, b)), scalar,
-                     opts.chunk, opts.scheduler)
+                     opts.chunk, opts.scheduler, tracker)
         n_eval += len(a) * (d + 2)
         # outputs that are undefined for every row (a bandwidth of an integrator) or never
         # vary (a loop stable everywhere) have no variance to share out
@@ -130,8 +136,9 @@ def run_study(vehicle: Vehicle, pset: ParameterSet, man: Manoeuvre,
         sens = {k: sobol.sobol_indices(np.where(np.isfinite(y[k]), y[k],
                                                 np.nanmean(y[k][np.isfinite(y[k])])), d,
                                        seed=opts.seed) for k in names}
-        ranked, extra = _measure_next(vehicle, pset, scalar, opts, unit, samples, sens)
+        ranked, extra = _measure_next(vehicle, pset, scalar, opts, unit, samples, sens, tracker)
         n_eval += extra
+    tracker.finish(f"{n_eval} evaluations")
     return StudyResult(pset, man, opts, nominal, samples, corner_out,
                        None if corners is None else pset.scale(corners), swings, sens,
                        ranked, n_eval)
@@ -142,7 +149,7 @@ def _spread(x: np.ndarray) -> float:
     return float(np.subtract(*np.percentile(ok, [95, 5]))) if ok.size else float("nan")
 
 
-def _measure_next(vehicle, pset, man, opts, unit, samples, sens):
+def _measure_next(vehicle, pset, man, opts, unit, samples, sens, tracker=None):
     """For the parameters of largest total index: each output's 5-95 % spread with that
     interval halved about its nominal, on the same unit samples."""
     outputs = [k for k in sens if not k.endswith(".stable")]
@@ -153,7 +160,8 @@ def _measure_next(vehicle, pset, man, opts, unit, samples, sens):
     rows = []
     for i in top:
         narrow = pset.narrowed(pset.names[i])
-        y = run_rows(vehicle, narrow, narrow.scale(unit), man, opts.chunk, opts.scheduler)
+        y = run_rows(vehicle, narrow, narrow.scale(unit), man, opts.chunk, opts.scheduler,
+                     tracker)
         for k in outputs:
             before, after = _spread(samples[k]), _spread(y[k])
             if before > 0 and np.isfinite(after):

@@ -36,6 +36,7 @@ from typing import Any, ClassVar, Mapping
 
 from auvmodel.parsers.errors import SpecError
 from auvmodel.parsers.records import DOFS, ROTATIONAL
+from auvmodel.parsers.schema import short
 from auvmodel.parsers.yamlfile import Located
 
 
@@ -81,11 +82,11 @@ def _number(w: Where, v, *, optional=False, nonnegative=False, positive=False) -
     if v is None and optional:
         return None
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-        raise w.error(f"must be a finite number, not {v!r}")
+        raise w.error(f"must be a finite number, not {short(v)}")
     if positive and v <= 0:
-        raise w.error(f"must be positive, not {v!r}")
+        raise w.error(f"must be positive, not {short(v)}")
     if nonnegative and v < 0:
-        raise w.error(f"must be a non-negative number, not {v!r}")
+        raise w.error(f"must be a non-negative number, not {short(v)}")
     return float(v)
 
 
@@ -93,7 +94,7 @@ def _text(w: Where, v, *, optional=False) -> str | None:
     if v is None and optional:
         return None
     if not isinstance(v, str) or not v:
-        raise w.error(f"must be a non-empty text, not {v!r}")
+        raise w.error(f"must be a non-empty text, not {short(v)}")
     return v
 
 
@@ -101,7 +102,7 @@ def _vector(w: Where, v, n: int, *, optional=False) -> tuple[float, ...] | None:
     if v is None and optional:
         return None
     if not isinstance(v, (list, tuple)) or len(v) != n:
-        raise w.error(f"must be a list of {n} numbers, not {v!r}")
+        raise w.error(f"must be a list of {n} numbers, not {short(v)}")
     return tuple(_number(w / i, x) for i, x in enumerate(v))
 
 
@@ -167,6 +168,49 @@ def _inputs(d: Mapping, w: Where) -> tuple[InputRecord, ...]:
     return tuple(InputRecord.from_block(x, w / "inputs" / i) for i, x in enumerate(items))
 
 
+def _directions(w: Where, dirs) -> None:
+    """The per-direction fits of a source, as the damping report and merge read them."""
+    if dirs is None:
+        return
+    for key, fit in _mapping(w, dirs).items():
+        fw = w / key
+        _mapping(fw, fit)
+        for term in ("linear", "quadratic"):
+            if term not in fit:
+                raise fw.error(f"needs '{term}' (the direction's fit of that term)")
+            tw = fw / term
+            c = _mapping(tw, fit[term])
+            _text(tw / "state", c.get("state"))
+            for k in ("value", "unconstrained", "stderr"):
+                _number(tw / k, c.get(k), optional=True)
+            _vector(tw / "ci95", c.get("ci95"), 2, optional=True)
+        for k in ("rmse", "rms"):
+            _number(fw / k, fit.get(k), optional=True)
+        if "n_points" in fit:
+            for k in ("n_points", "n_observations", "p"):
+                _number(fw / k, fit.get(k))
+            for k in ("rmse", "rms"):                   # null when undefined, never absent
+                if k not in fit:
+                    raise fw.error(f"needs '{k}' beside n_points (null when undefined)")
+            _vector(fw / "speed_range", fit.get("speed_range"), 2)
+        points = fit.get("points")
+        binned = fit.get("points_binned")
+        if binned is not None:
+            _mapping(fw / "points_binned", binned)
+            _number(fw / "points_binned" / "rows", binned.get("rows"))
+            points = binned.get("bins")
+            pw = fw / "points_binned" / "bins"
+        else:
+            pw = fw / "points"
+        if points is not None:
+            if not isinstance(points, list):
+                raise pw.error("must be a list of points")
+            for i, pt in enumerate(points):
+                _mapping(pw / i, pt)
+                for k in ("speed", "residual"):
+                    _number(pw / i / k, pt.get(k))
+
+
 @dataclass(frozen=True, eq=False)
 class DampingSource(Block):
     """One damping source of one DOF: its symmetric fit (positive D entries) and owner."""
@@ -185,6 +229,15 @@ class DampingSource(Block):
         informs = tuple(sym.get("informs") or ("linear", "quadratic"))
         if not set(informs) <= {"linear", "quadratic"}:
             raise (w / "symmetric" / "informs").error("must name linear and/or quadratic")
+        _directions(w / "directions", d.get("directions"))
+        sw = w / "symmetric"                # what the merge reads beside the two values
+        _vector(sw / "half_difference", sym.get("half_difference"), 2, optional=True)
+        _vector(sw / "speed_range", sym.get("speed_range"), 2, optional=True)
+        _number(sw / "rmse", sym.get("rmse"), optional=True)
+        _number(w / "rmse", d.get("rmse"), optional=True)
+        if sym.get("ci95") is not None:
+            for term, pair in _mapping(sw / "ci95", sym["ci95"]).items():
+                _vector(sw / "ci95" / term, pair, 2, optional=True)
         return {"owner": _owner(w, d), "kind": d.get("kind"),
                 "linear": _number(w / "symmetric" / "linear", sym.get("linear"),
                                   nonnegative=True),
@@ -214,6 +267,14 @@ class DampingEntry(Block):
             _mapping(nw, nominal)
             nominal = (_number(nw / "linear", nominal.get("linear"), nonnegative=True),
                        _number(nw / "quadratic", nominal.get("quadratic"), nonnegative=True))
+        margin = d.get("margin")
+        if margin is not None:              # the plant reads each term's interval
+            mw = w / "margin"
+            _mapping(mw, margin)
+            for term in ("linear", "quadratic"):
+                if margin.get(term):
+                    _mapping(mw / term, margin[term])
+                    _vector(mw / term / "interval", margin[term].get("interval"), 2)
         return {"dof": dof, "nominal": nominal, "sources": MappingProxyType(
             {n: DampingSource.from_block(s, w / "sources" / n) for n, s in srcs.items()})}
 
@@ -273,6 +334,11 @@ class AddedMassBlock(Block):
     def _typed(cls, d, w):
         srcs = _mapping(w / "sources", d.get("sources") or {})
         exps = _mapping(w / "experiments", d.get("experiments") or {})
+        margin = d.get("margin")          # the plant reads its interval bounds
+        if margin is not None:
+            _mapping(w / "margin", margin)
+            for bound in ("interval_low", "interval_high"):
+                _matrix(w / "margin" / bound, margin.get(bound), 6, optional=True)
         return {"matrix": _matrix(w / "matrix", d.get("matrix"), 6, optional=True),
                 "sources": MappingProxyType({n: AddedMassSource.from_block(
                     s, w / "sources" / n) for n, s in srcs.items()}),
@@ -287,6 +353,7 @@ class RigidBodyBlock(Block):
     mass: float = 0.0
     r_g: tuple[float, float, float] = (0.0, 0.0, 0.0)
     inertia_about_reference: tuple[tuple[float, ...], ...] = ()
+    inertia_about_cg: tuple[tuple[float, ...], ...] | None = None
     mass_matrix: tuple[tuple[float, ...], ...] | None = None
     volume: float | None = None
     r_b: tuple[float, float, float] | None = None
@@ -299,6 +366,9 @@ class RigidBodyBlock(Block):
                 "r_g": _vector(w / "r_g", d.get("r_g"), 3),
                 "inertia_about_reference": _matrix(w / "inertia_about_reference",
                                                    d.get("inertia_about_reference"), 3),
+                # read by the exports and the report: checked here as the rest
+                "inertia_about_cg": _matrix(w / "inertia_about_cg", d.get("inertia_about_cg"),
+                                            3, optional=True),
                 "mass_matrix": _matrix(w / "mass_matrix", d.get("mass_matrix"), 6,
                                        optional=True),
                 "volume": _number(w / "volume", d.get("volume"), optional=True, positive=True),

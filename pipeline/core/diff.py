@@ -95,8 +95,9 @@ class SpecDiff:
                 "ignored": sorted(self.ignored),
                 "differences": [d.as_dict() for d in self.differences]}
 
-    def as_block(self) -> str:
-        """A text block for a terminal or a CI log; one line per difference."""
+    def as_text(self) -> str:
+        """Plain text for a terminal or a CI log: a summary line, then one line per
+        difference (``DRIFT`` beyond the tolerance, ``ok`` within)."""
         n_beyond = len(self.beyond)
         n_within = len(self.differences) - n_beyond
         tol = f"rtol {self.rtol:g}, atol {self.atol:g}"
@@ -110,6 +111,8 @@ class SpecDiff:
             head = f"specs agree within tolerance: {n_within} small differences ({tol})"
         lines = [head] + ["  " + d.line() for d in self.differences]
         return "\n".join(lines) + "\n"
+
+    as_block = as_text          # the earlier name
 
 
 def diff_specs(a: dict, b: dict, rtol: float = 1e-9, atol: float = 0.0) -> SpecDiff:

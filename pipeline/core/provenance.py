@@ -12,8 +12,13 @@ from dataclasses import dataclass
 
 def file_sha256(path: str) -> str:
     """The content hash that provenance records carry for an input file."""
-    with open(path, "rb") as fh:
-        return hashlib.sha256(fh.read()).hexdigest()
+    from auvmodel.parsers.textfile import check_regular
+    check_regular(path)             # a FIFO would block here, a device never end
+    digest = hashlib.sha256()
+    with open(path, "rb") as fh:            # in blocks: a huge sweep is not held twice
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
 
 
 def display_path(path: str) -> str:

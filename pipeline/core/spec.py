@@ -43,6 +43,9 @@ HEADER = """\
 # Margins: interval spanned by the sources; percent = max |source - nominal| / nominal.
 """
 
+#: The name of a reference point nobody named (every command and the manifest use it).
+DEFAULT_REFERENCE_NAME = "origin"
+
 CONVENTIONS = {
     "frame": "Fossen body axes (x forward, y starboard, z down)",
     "damping": "tau = -(D_L + D_Q|nu|) nu; positive D entries",
@@ -56,7 +59,7 @@ def new_spec(vehicle: str | None = None, rho: float | None = None, g: float | No
         "vehicle": vehicle,
         "conventions": dict(CONVENTIONS),
         "frame": {"reference_point": reference_point or {
-            "name": "origin", "position": [0.0, 0.0, 0.0], "assumed": True,
+            "name": DEFAULT_REFERENCE_NAME, "position": [0.0, 0.0, 0.0], "assumed": True,
             "note": "no reference point given: the inputs' origin"}},
         "fluid": {"rho": rho, "g": g},
         "damping": {},
@@ -143,7 +146,30 @@ def dump_plain(doc: dict) -> str:
 
 
 def dump(spec: dict) -> str:
+    """The spec's text; a NaN or infinity anywhere is refused (no command could read the
+    file back, and a model with one is not a model)."""
+    refuse_non_finite(spec)
     return HEADER + dump_plain(spec)
+
+
+def refuse_non_finite(doc: Any, where: tuple = ()) -> None:
+    """``SpecError`` naming the key path of the first NaN or infinity in ``doc``."""
+    if isinstance(doc, dict):
+        for k, v in doc.items():
+            refuse_non_finite(v, (*where, k))
+    elif isinstance(doc, (list, tuple)) or hasattr(doc, "tolist"):
+        items = doc.tolist() if hasattr(doc, "tolist") else doc
+        if isinstance(items, list):
+            for i, v in enumerate(items):
+                refuse_non_finite(v, (*where, i))
+        else:
+            refuse_non_finite(items, where)
+    elif isinstance(doc, float) and not math.isfinite(doc):
+        key = "".join(f"[{k}]" if isinstance(k, int) else f".{k}" for k in where).lstrip(".")
+        raise SpecError(f"refusing to write a spec with {doc!r} at {key or 'the top'}: every "
+                        "number in a spec must be finite",
+                        hint="check the inputs and options that produced this value "
+                             "(nothing was written)")
 
 
 # --- load ----------------------------------------------------------------------------
@@ -169,9 +195,10 @@ def _validated(doc: Located) -> dict:
             raise doc.error(f"'{key}' must be a mapping", key, cls=SpecError)
     for key in ("rho", "g"):
         v = data["fluid"].get(key)
-        if v is not None and (not isinstance(v, (int, float)) or isinstance(v, bool) or v <= 0):
-            raise doc.error(f"fluid.{key} must be a positive number or null", "fluid", key,
-                            cls=SpecError)
+        if v is not None and (not isinstance(v, (int, float)) or isinstance(v, bool)
+                              or not math.isfinite(v) or v <= 0):
+            raise doc.error(f"fluid.{key} must be a finite positive number or null", "fluid",
+                            key, cls=SpecError)
     rp = data["frame"].get("reference_point")
     if not isinstance(rp, dict) or not _vector3(rp.get("position")):
         raise doc.error("frame.reference_point.position must be three numbers [m]", "frame",
@@ -202,7 +229,8 @@ def _validated(doc: Located) -> dict:
 
 def _vector3(v) -> bool:
     return (isinstance(v, list) and len(v) == 3
-            and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v))
+            and all(isinstance(x, (int, float)) and not isinstance(x, bool)
+                    and math.isfinite(x) for x in v))
 
 
 # --- updates -------------------------------------------------------------------------
@@ -226,12 +254,22 @@ def require_same_fluid(spec: dict, rho: float | None, what: str) -> None:
     have = spec["fluid"].get("rho")
     if rho is not None and have is not None and not math.isclose(rho, have, rel_tol=1e-12):
         raise SpecError(f"{what} asks for rho = {rho:g} but the spec's fluid has rho = "
-                        f"{have:g} kg/m^3", hint="drop --spec-rho or start a new spec")
+                        f"{have:g} kg/m^3", hint="drop --rho or start a new spec")
 
 
 def read_spec_for_update(path: str | Path) -> dict | None:
-    """The spec at ``path`` for an ``-o`` update, or ``None`` when it does not exist yet."""
+    """The spec at ``path`` for an ``-o`` update, or ``None`` when it does not exist yet.
+
+    Inside a command (an open ``atomic.OutputSet``) this takes the spec's advisory lock
+    first — before looking whether the file exists, since a concurrent command may be
+    creating it — and holds it until the updated spec has been renamed into place, so two
+    concurrent updates never lose one another's sources."""
+    from auvmodel.pipeline.core.atomic import current_output_set
     p = Path(path)
+    outputs = current_output_set()
+    if outputs is not None:
+        outputs.hold_lock(p)
+        outputs.allow_in_place(p)
     if not p.exists():
         return None
     if p.is_dir():

@@ -24,11 +24,12 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-from scipy import optimize, stats
+from scipy import optimize, special
 
 from auvmodel.parsers.errors import FitError, FitWarning
 
-from auvmodel.pipeline.damping.sweep import DragSweep
+from auvmodel.pipeline.damping.sweep import (DragSweep, RowLocations, distinct_at_most,
+                                             take_locations)
 
 Model = Literal["both", "linear", "quadratic", "auto"]
 TERMS = ("linear", "quadratic")
@@ -60,7 +61,7 @@ class DirectionFit:
     speeds: np.ndarray         # |v| of the real points
     forces: np.ndarray         # |R| of the real points
     residuals: np.ndarray      # |R| − model(|v|)
-    where: tuple[str, ...]
+    where: tuple[str, ...]     # or a RowLocations for a long sweep
     speed_range: tuple[float, float]
 
     def coefficient(self, term: str) -> Coefficient:
@@ -87,7 +88,13 @@ class DampingFit:
                 max(d.speed_range[1] for d in self.directions))
 
 
+LARGEST = 1e100         # |force| (and |speed|^2) above this is a damaged value, not data
+GRAM_ROWS = 50_000      # above this many points the fit works on sums, not on the n×2 matrix
+
+
 def _fit_once(v, r, model: str):
+    if len(v) > GRAM_ROWS:
+        return _fit_once_gram(v, r, model)
     a_full = np.column_stack([v, v * np.abs(v)])
     cols = _COLUMNS[model]
     a = a_full[:, cols]
@@ -99,10 +106,57 @@ def _fit_once(v, r, model: str):
     return full, ols, cols, resid
 
 
+def _gram(v, r, cols):
+    """AᵀA and Aᵀr of the columns ``cols`` of A = [v, v|v|], by sums over the points (no
+    n×2 matrix: memory stays at a few columns however long the sweep)."""
+    basis = (v, v * np.abs(v))
+    a = [basis[c] for c in cols]
+    gram = np.array([[float(x @ y) for y in a] for x in a])
+    return gram, np.array([float(x @ r) for x in a]), basis
+
+
+def _nnls_normal(gram: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """min ‖A c − r‖², c ≥ 0, from AᵀA and Aᵀr: with one or two unknowns the solution is
+    the best of the feasible stationary points on each face (zero, one term, both), which
+    is what an active-set NNLS converges to."""
+    k = len(rhs)
+    best, best_cost = np.zeros(k), 0.0
+    faces = [[0], [1], [0, 1]] if k == 2 else [[0]]
+    for face in faces:
+        g = gram[np.ix_(face, face)]
+        try:
+            c_face = np.linalg.solve(g, rhs[face])
+        except np.linalg.LinAlgError:
+            continue
+        if np.any(c_face < 0):
+            continue
+        c = np.zeros(k)
+        c[face] = c_face
+        cost = float(c @ gram @ c - 2.0 * c @ rhs)
+        if cost < best_cost:
+            best, best_cost = c, cost
+    return best
+
+
+def _fit_once_gram(v, r, model: str):
+    """``_fit_once`` for long sweeps: the same NNLS and OLS through the normal equations,
+    the residuals in one vectorised pass."""
+    cols = _COLUMNS[model]
+    gram, rhs, basis = _gram(v, r, cols)
+    coef = _nnls_normal(gram, rhs)
+    ols = np.linalg.lstsq(gram, rhs, rcond=None)[0]
+    full = np.zeros(2)
+    full[list(cols)] = coef
+    resid = r - full[0] * basis[0] - full[1] * basis[1]
+    return full, ols, cols, resid
+
+
 def _magnitudes(v, r) -> tuple[np.ndarray, np.ndarray]:
     """|v| and R signed so that a dissipative point has R > 0 (zero speed counts as such)."""
     v, r = np.asarray(v, float), np.asarray(r, float)
-    return np.abs(v), np.abs(r) * np.sign(r * v + (v == 0))
+    magnitude = np.abs(r)
+    np.negative(magnitude, out=magnitude, where=r * v < 0)
+    return np.abs(v), magnitude
 
 
 def fit_coefficients(v: np.ndarray, r: np.ndarray, model: Model = "both") -> tuple[float, float]:
@@ -122,6 +176,19 @@ def fit_coefficients(v: np.ndarray, r: np.ndarray, model: Model = "both") -> tup
 def fit_direction(v: np.ndarray, r: np.ndarray, direction: int, model: Model = "both",
                   where: tuple[str, ...] = (), dof: str = "", source: str = "") -> DirectionFit:
     """Fit one direction's points (``v`` and ``r`` of the same sign) on |v| and |R|."""
+    # non-finite, or beyond any physical value (v|v| overflows, and scipy's nnls crashes
+    # the interpreter on a force of 1e308)
+    with np.errstate(invalid="ignore"):
+        bad = ~(np.abs(r) <= LARGEST) | ~(np.abs(v) <= LARGEST ** 0.5)
+    if bad.any():
+        k = int(np.argmax(bad))
+        try:
+            at = f" at {where[k]}"
+        except (IndexError, TypeError, KeyError):
+            at = ""
+        raise FitError(f"{dof}: the point{at} of {source or 'the sweep'} (speed {v[k]:g}, "
+                       f"force {r[k]:g}) is not finite or beyond any physical value",
+                       hint="repair or drop the point")
     v, r = _magnitudes(v, r)
     if model == "auto":
         with warnings.catch_warnings():          # only the chosen model's doubts are news
@@ -143,9 +210,13 @@ def fit_direction(v: np.ndarray, r: np.ndarray, direction: int, model: Model = "
     rms = float(np.sqrt(sse / n_real)) if n_real else float("nan")
     cov = None
     if p and n_real > p:
-        x = np.column_stack([v, v * np.abs(v)])[:, active]
-        cov = sse / (n_real - p) * np.linalg.inv(x.T @ x)
-        t = float(stats.t.ppf(0.975, n_real - p))
+        if n_real > GRAM_ROWS:
+            xtx = _gram(v, r, active)[0]
+        else:
+            x = np.column_stack([v, v * np.abs(v)])[:, active]
+            xtx = x.T @ x
+        cov = sse / (n_real - p) * np.linalg.inv(xtx)
+        t = float(special.stdtrit(n_real - p, 0.975))   # t quantile; scipy.stats costs 1 s
     coefs = []
     for k, term in enumerate(TERMS):
         if k not in cols:
@@ -162,8 +233,9 @@ def fit_direction(v: np.ndarray, r: np.ndarray, direction: int, model: Model = "
                 se = float(np.sqrt(cov[active.index(k), active.index(k)]))
                 ci = (float(full[k] - t * se), float(full[k] + t * se))
             coefs.append(Coefficient(float(full[k]), "fitted", se, ci))
+    where = where if isinstance(where, RowLocations) else tuple(where)
     return DirectionFit(direction, model, coefs[0], coefs[1], rmse, rms, n_real, n_obs, p, v, r,
-                        resid, tuple(where), (0.0, float(v.max()) if n_real else 0.0))
+                        resid, where, (0.0, float(v.max()) if n_real else 0.0))
 
 
 def fit_sweep(sweep: DragSweep, model: Model = "both") -> DampingFit:
@@ -174,16 +246,19 @@ def fit_sweep(sweep: DragSweep, model: Model = "both") -> DampingFit:
         mask = (np.sign(v) == direction) | (v == 0)
         if not np.any(np.sign(v) == direction):
             continue
-        pts = np.flatnonzero(mask)
-        where = tuple(sweep.where[i] for i in pts) if sweep.where else ()
-        n_distinct = len(np.unique(v[pts][v[pts] != 0]))
+        if mask.all():                 # one direction only: no copies of a long sweep
+            where, moving, forces = sweep.where, v, r
+        else:
+            pts = np.flatnonzero(mask)
+            where, moving, forces = take_locations(sweep.where, pts), v[pts], r[pts]
         needed = 1 if model in ("linear", "quadratic") else 2
+        n_distinct = distinct_at_most(moving[moving != 0], needed)
         if n_distinct < needed:
             raise FitError(f"{sweep.dof}: {n_distinct} distinct speed(s) in direction "
                            f"{direction:+d}; the {model} model needs at least {needed}",
                            sweep.inputs[0].path if sweep.inputs else None,
                            hint="add runs at more speeds or choose --model linear/quadratic")
-        fits.append(fit_direction(v[pts], r[pts], direction, model, where, sweep.dof,
+        fits.append(fit_direction(moving, forces, direction, model, where, sweep.dof,
                                   sweep.source))
     lin = float(np.mean([f.linear.value for f in fits]))
     quad = float(np.mean([f.quadratic.value for f in fits]))

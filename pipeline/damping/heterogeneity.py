@@ -34,7 +34,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import stats
+from scipy import special
 
 Z95 = 1.959963984540054           # two-sided 95 % normal quantile
 DEFAULT_FLOOR_PERCENT = 5.0       # every force known to ±5 % at best (95 %)
@@ -144,7 +144,7 @@ def disagreement(sources, floor_percent: float = DEFAULT_FLOOR_PERCENT,
     q, _, _ = cochran(f, sig)
     j = int(np.argmax(q))
     dof = k - 1
-    p = float(stats.chi2.sf(q[j], dof))
+    p = float(special.chdtrc(dof, q[j]))            # chi-square survival function
     birge = float(np.sqrt(q[j] / dof))
     i2 = float(max(0.0, (q[j] - dof) / q[j])) if q[j] > 0 else 0.0
     flagged = bool(p < alpha / 2)

@@ -102,7 +102,7 @@ def scale_to_rho(sources: list[SourceSummary], rho: float | None) -> tuple[list[
             raise ConventionError(
                 f"the sources were computed at different densities ({', '.join(f'{r:g}' for r in sorted(stated))} "
                 "kg/m^3) and the spec has no rho to scale them to",
-                hint="give the spec's fluid density with --spec-rho")
+                hint="give the spec's fluid density with --rho")
         return list(sources), [], None
     out, notes = [], []
     for s in sources:

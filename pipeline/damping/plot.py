@@ -118,7 +118,7 @@ def plot_damping(spec: dict, path: str | Path, dofs: list[str] | None = None) ->
             handles.setdefault(label, h)
         for name, src in entry["sources"].items():
             for d in (src.get("directions") or {}).values():
-                pts = d.get("points") or []
+                pts = d.get("points") or (d.get("points_binned") or {}).get("bins") or []
                 if pts:
                     ax.plot([abs(p["speed"]) for p in pts], [abs(p["force"]) for p in pts],
                             "o", ms=3.5, color=colours[name])

@@ -42,8 +42,12 @@ def damping_report(spec: dict, dofs: list[str] | None = None) -> str:
                                f"{d['n_observations']} with the zero point, p = {d['p']}); "
                                f"RMS residual {_num(d['rms'])}; valid for |v| up to "
                                f"{d['speed_range'][1]:.4g}")
-                    res = ", ".join(f"{p['speed']:.3g}: {p['residual']:+.3g}"
-                                    for p in d.get("points", []))
+                    binned = d.get("points_binned")
+                    pts = d.get("points") or (binned or {}).get("bins") or []
+                    res = ", ".join(f"{p['speed']:.3g}: {p['residual']:+.3g}" for p in pts)
+                    if binned:
+                        out.append(f"    {binned['rows']} points, kept as "
+                                   f"{len(binned['bins'])} speed bins; mean residual per bin")
                     out.append(f"    residuals  {res}")
                 elif d.get("rmse") is not None:
                     out.append(f"    RMSE {_num(d['rmse'])} (published)")

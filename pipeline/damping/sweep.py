@@ -18,13 +18,14 @@ from auvmodel.parsers import registry
 from auvmodel.parsers.errors import (ConvergenceError, ConventionError, FitError, FitWarning,
                                      ParseError, UnitError)
 from auvmodel.parsers.records import (DOFS, ROTATIONAL, CfdConventions, ReportTable, SweepFile,
-                                      Table)
+                                      Table, frozen_array)
 from auvmodel.parsers.sweepfile import axes_matrix
 
 from auvmodel.pipeline.core.provenance import InputFile
 from auvmodel.pipeline.damping.convergence import (Criteria, ConvergedValue, periodic_value, residuals_status,
                           steady_value, window_value)
 
+MAX_POINT_WARNINGS = 10     # per-point warnings before they are counted instead
 _ALIASES = {"surge": ("surge", "fx", "drag", "x"), "sway": ("sway", "fy", "y"),
             "heave": ("heave", "fz", "z"), "roll": ("roll", "mx", "k"),
             "pitch": ("pitch", "my", "m"), "yaw": ("yaw", "mz", "n")}
@@ -42,6 +43,40 @@ class RunRecord:
     note: str = ""
 
 
+class RowLocations:
+    """``path:line`` of each row of one table, without a string per row.
+
+    A sweep table may hold millions of rows; the text of a location is made only when it
+    is asked for (an error, a warning, one of the points the spec keeps).  Indexing with an
+    int gives the text; with an index array or a slice, the locations of those rows."""
+    __slots__ = ("path", "lines")
+
+    def __init__(self, path: str, lines):
+        self.path = str(path)
+        self.lines = np.asarray(lines, dtype=np.int64)
+
+    def __len__(self) -> int:
+        return len(self.lines)
+
+    def __bool__(self) -> bool:
+        return len(self.lines) > 0
+
+    def __getitem__(self, index):
+        if isinstance(index, (int, np.integer)):
+            return f"{self.path}:{int(self.lines[index])}"
+        return RowLocations(self.path, self.lines[index])
+
+    def __iter__(self):
+        return (f"{self.path}:{int(n)}" for n in self.lines)
+
+
+def take_locations(where, index: np.ndarray):
+    """The locations of the rows ``index`` of ``where`` (a RowLocations or a tuple)."""
+    if isinstance(where, RowLocations):
+        return where[np.asarray(index, dtype=np.int64)]
+    return tuple(where[i] for i in index) if where else ()
+
+
 @dataclass(frozen=True, eq=False)
 class DragSweep:
     """Body speed [m/s | rad/s] against resisting force [N | N·m] for one DOF."""
@@ -51,7 +86,7 @@ class DragSweep:
     speeds: np.ndarray
     forces: np.ndarray
     uncertainties: np.ndarray
-    where: tuple[str, ...]                 # path:line of each point
+    where: tuple[str, ...] | RowLocations  # path:line of each point
     code: str | None = None
     rho: float | None = None
     conventions: CfdConventions = CfdConventions()
@@ -61,10 +96,8 @@ class DragSweep:
     options: dict = field(default_factory=dict)
 
     def __post_init__(self):
-        for name in ("speeds", "forces", "uncertainties"):
-            arr = np.array(getattr(self, name), dtype=float, copy=True)
-            arr.setflags(write=False)
-            object.__setattr__(self, name, arr)
+        for name in ("speeds", "forces", "uncertainties"):    # read-only; copied if not
+            object.__setattr__(self, name, frozen_array(getattr(self, name)))
 
 
 def convention_assumptions(conv: CfdConventions, dof: str) -> list[str]:
@@ -92,12 +125,11 @@ def axis_sign(axes: str, dof: str) -> int:
 
 def to_body(speed: np.ndarray, force: np.ndarray, conv: CfdConventions, dof: str):
     """File speed and force → Fossen body velocity and resisting force R (τ = −R)."""
-    s_v = -1.0 if conv.velocity == "inflow" else 1.0
-    v = s_v * np.asarray(speed, float)
-    r = s_v * np.asarray(force, float) if conv.force == "resisting" else -np.asarray(force,
-                                                                                     float)
     a = axis_sign(conv.axes, dof)
-    return a * v, a * r
+    s_v = (-1.0 if conv.velocity == "inflow" else 1.0) * a
+    s_r = s_v if conv.force == "resisting" else -a
+    # one new array each (a long sweep is not copied for every sign)
+    return np.multiply(speed, s_v, dtype=float), np.multiply(force, s_r, dtype=float)
 
 
 def check_dissipative(dof: str, v: np.ndarray, r: np.ndarray, where, path: str) -> None:
@@ -110,9 +142,13 @@ def check_dissipative(dof: str, v: np.ndarray, r: np.ndarray, where, path: str) 
                        hint="state the convention: --force on-body if the file holds the "
                             "force on the body, --velocity inflow if the speed is the "
                             "fluid's")
-    for i in np.flatnonzero(wrong):
+    bad = np.flatnonzero(wrong)
+    for i in bad[:MAX_POINT_WARNINGS]:
         warnings.warn(f"{where[i]}: {dof} force {r[i]:.4g} has the wrong sign for speed "
                       f"{v[i]:.4g}", FitWarning, stacklevel=3)
+    if len(bad) > MAX_POINT_WARNINGS:        # a huge table: one line, not one per row
+        warnings.warn(f"{path}: {dof}: {len(bad) - MAX_POINT_WARNINGS} more points with the "
+                      "wrong sign", FitWarning, stacklevel=3)
 
 
 def pick_column(table: Table, dof: str, selector: str | None):
@@ -174,17 +210,31 @@ def sweep_from_table(table: Table, dof: str, source: str, conventions: CfdConven
     force = col.si(table.path, _force_dimension(dof))
     _finite(speed, table, table.x)
     _finite(force, table, col)
-    where = tuple(f"{table.path}:{table.line_of_row(i)}" for i in range(table.n_rows))
-    if len(np.unique(speed[speed != 0])) < min_points - 0:
-        raise FitError(f"{dof}: {len(np.unique(speed[speed != 0]))} distinct non-zero "
+    where = RowLocations(table.path, table.row_lines)
+    distinct = distinct_at_most(speed[speed != 0], min_points)
+    if distinct < min_points:
+        raise FitError(f"{dof}: {distinct} distinct non-zero "
                        f"speed(s); a damping fit needs at least {min_points}", table.path,
                        hint="add runs at more speeds")
     v, r = to_body(speed, force, conventions, dof)
+    del speed, force
     check_dissipative(dof, v, r, where, table.path)
     assumptions = convention_assumptions(conventions, dof) + _unit_assumptions(table, col)
-    return DragSweep(dof, source, kind, v, r, np.zeros_like(v), where, code, rho, conventions,
+    v.setflags(write=False)                  # handed over without a copy
+    r.setflags(write=False)
+    no_uncertainty = np.broadcast_to(0.0, v.shape)       # read-only, no memory per row
+    return DragSweep(dof, source, kind, v, r, no_uncertainty, where, code, rho, conventions,
                      (InputFile.of(table.path, table.format),), tuple(assumptions),
                      options={"column": col.header})
+
+
+def distinct_at_most(values: np.ndarray, limit: int) -> int:
+    """The number of distinct values, counted only up to ``limit`` (no sort of a huge
+    column when its first values already differ)."""
+    head = len(np.unique(values[:10_000]))
+    if head >= limit or len(values) <= 10_000:
+        return min(head, limit)
+    return min(len(np.unique(values)), limit)
 
 
 def _unit_assumptions(table: Table, *cols) -> list[str]:

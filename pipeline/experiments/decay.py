@@ -36,6 +36,7 @@ import numpy as np
 from auvmodel.parsers import registry
 from auvmodel.parsers.decay_setup import DecaySetup
 from auvmodel.parsers.errors import AssumptionWarning, FitError
+from auvmodel.parsers.plausibility import check_not_negative
 from auvmodel.parsers.records import DOFS
 from auvmodel.parsers.tracks import Track
 
@@ -61,6 +62,7 @@ class DecayAngle:
     y_up: bool
     path: str
     assumptions: tuple[str, ...] = ()
+    rejected: tuple[dict, ...] = ()          # samples dropped as outliers (reject_outliers)
 
     def __post_init__(self):
         for name in ("t", "theta", "frames", "lines"):
@@ -74,6 +76,68 @@ def _fit_circle(x, y) -> tuple[float, float]:
     a = np.column_stack([x, y, np.ones_like(x)])
     c = np.linalg.lstsq(a, x * x + y * y, rcond=None)[0]
     return float(c[0] / 2), float(c[1] / 2)
+
+
+OUTLIER_NEIGHBOURS = 2          # samples each side the local cubic passes through
+OUTLIER_SIGMAS = 10.0           # robust standard deviations of the local residuals ...
+OUTLIER_SPAN = 0.05             # ... and this share of the swing: both must be exceeded
+OUTLIER_SHARE = 0.02            # more outliers than this share of the track: refused
+
+
+def _local_residual(t, theta, keep, k, w=OUTLIER_NEIGHBOURS) -> tuple[float, float]:
+    """θ_k minus the cubic through the 2·w nearest kept samples around k (``w`` each
+    side, all on one side at the ends of the record), and the noise gain of that
+    prediction, sqrt(1 + Σ weights²): how much larger the residual of a clean sample is
+    than the noise of one sample (about 1.4 inside the record, 8 at its ends)."""
+    idx = np.flatnonzero(keep)
+    idx = idx[idx != k]
+    pos = np.searchsorted(idx, k)
+    lo, hi = max(pos - w, 0), min(pos + w, len(idx))
+    lo, hi = max(min(lo, hi - 2 * w), 0), min(max(hi, lo + 2 * w), len(idx))
+    near = idx[lo:hi]
+    dt = (t[near] - t[k]) / max(float(np.ptp(t[near])), 1e-12)
+    weights = np.linalg.pinv(np.vander(dt, 4, increasing=True))[0]
+    return float(theta[k] - weights @ theta[near]), float(np.sqrt(1.0 + weights @ weights))
+
+
+def reject_outliers(t, theta) -> tuple[np.ndarray, list[int], float]:
+    """Isolated samples that jump away from their neighbours (a tracker glitch: the marker
+    lost, a reflection clicked, the mirror point picked).
+
+    Each sample is compared with the cubic through its nearest neighbours in time; it is
+    an outlier when its residual exceeds both OUTLIER_SIGMAS robust standard deviations
+    (1.4826·MAD of the residuals, each divided by its noise gain) and OUTLIER_SPAN of the
+    5–95 % range of θ.  The second bound keeps the rule away from real motion: a sampled
+    swing departs from such a cubic by under 2 % of its range down to ten samples per
+    period, fewer than any decay fit could use.  The worst sample is removed first and
+    its neighbours re-tested, so one glitch never condemns the samples next to it.
+    Returns (kept mask, removed indices, the span bound [rad])."""
+    t, theta = np.asarray(t, float), np.asarray(theta, float)
+    n = len(theta)
+    keep = np.ones(n, bool)
+    if n < 6 * OUTLIER_NEIGHBOURS:
+        return keep, [], float("inf")
+    resid, gain = np.array([_local_residual(t, theta, keep, k) for k in range(n)]).T
+    normal = resid / gain
+    sigma = 1.4826 * float(np.median(np.abs(normal - np.median(normal))))
+    lo, hi = np.percentile(theta, [5, 95])
+    span_bound = OUTLIER_SPAN * float(hi - lo)
+    removed: list[int] = []
+    while True:
+        score = np.where(keep & (np.abs(resid) > span_bound), np.abs(normal), -1.0)
+        k = int(np.argmax(score))
+        if score[k] <= OUTLIER_SIGMAS * sigma:
+            break
+        keep[k] = False
+        removed.append(k)
+        if len(removed) > max(1, int(OUTLIER_SHARE * n)):
+            break
+        near = np.flatnonzero(keep)
+        pos = np.searchsorted(near, k)
+        for j in near[max(pos - 2 * OUTLIER_NEIGHBOURS, 0):pos + 2 * OUTLIER_NEIGHBOURS]:
+            resid[j], gain[j] = _local_residual(t, theta, keep, j)
+            normal[j] = resid[j] / gain[j]
+    return keep, sorted(removed), span_bound
 
 
 def decay_angle(track: Track, setup: DecaySetup) -> DecayAngle:
@@ -114,11 +178,27 @@ def decay_angle(track: Track, setup: DecaySetup) -> DecayAngle:
         notes.append("no scale in the setup and no unit in the track: metres assumed "
                      "(the angle does not depend on it)")
     radius = float(np.median(np.hypot(x - pivot[0], y - pivot[1])) * mpu)
+    t, frames, lines = track.frames[ok] / setup.frame_rate, track.frames[ok], track.lines[ok]
+    keep, removed, threshold = reject_outliers(t, theta)
+    if len(removed) > max(1, int(OUTLIER_SHARE * len(theta))):
+        at = ", ".join(f"{track.path}:{int(lines[k])}" for k in removed[:5])
+        raise FitError(f"track '{track.name}' has more than {len(removed) - 1} samples that "
+                       f"jump away from their neighbours by more than {threshold:.3g} rad "
+                       f"({at}{', ...' if len(removed) > 5 else ''}); a free-decay fit of it "
+                       "would not be sound", track.path, int(lines[removed[0]]),
+                       hint="re-track the marker in those frames or delete them (empty "
+                            "cells are dropped)")
+    rejected = tuple({"at": f"{_display(track.path)}:{int(lines[k])}",
+                      "frame": float(frames[k]), "theta": float(theta[k])} for k in removed)
+    for k in removed:
+        notes.append(f"line {int(lines[k])} (frame {frames[k]:g}) dropped as an outlier: "
+                     f"θ = {theta[k]:.4g} rad jumps away from its neighbours (more than "
+                     f"{threshold:.3g} rad from the local fit)")
     for n in notes:
         warnings.warn(f"{track.path}: {n}", AssumptionWarning, stacklevel=2)
-    return DecayAngle(track.frames[ok] / setup.frame_rate, theta, track.frames[ok],
-                      track.lines[ok], (float(pivot[0]), float(pivot[1])), radius,
-                      bool(y_up), track.path, tuple(notes))
+    return DecayAngle(t[keep], theta[keep], frames[keep], lines[keep],
+                      (float(pivot[0]), float(pivot[1])), radius, bool(y_up), track.path,
+                      tuple(notes), rejected)
 
 
 def rig_terms(setup: DecaySetup, g: float = G_STANDARD) -> tuple[RigTerms, tuple[str, ...]]:
@@ -266,7 +346,9 @@ class DecayRun:
                 float(self.damping_linear.value), "damping_quadratic":
                 float(self.damping_quadratic.value), "rms": self.rms,
                 "period": self.period, "zeta": self.zeta, "amplitude": self.amplitude,
-                "u_max": self.u_max, "kc": self.kc, "n_points": self.fit.n_points}
+                "u_max": self.u_max, "kc": self.kc, "n_points": self.fit.n_points,
+                **({"rejected_samples": list(self.angle.rejected)} if self.angle.rejected
+                   else {})}
 
 
 def finite_or_none(v):
@@ -326,12 +408,14 @@ def analyse_decay(setup: DecaySetup, track: Track | None = None, *,
            for k in range(3)]
     j = rig.inertia + v[0] * rig.length ** 2
     if j <= rig.inertia:
-        msg = (f"negative added {'mass' if rig.kind == 'pendulum' else 'inertia'} "
-               f"{v[0]:.4g} {units[0]}: the observed period needs J = {j:.4g} kg m², less "
-               f"than the dry inertia {rig.inertia:.4g}; check the setup's inertia, masses "
-               "and distances")
-        warnings.warn(f"{track.path}: {msg}", DecayWarning, stacklevel=2)
-        notes += (msg,)
+        what = "mass" if rig.kind == "pendulum" else "inertia"
+        why = (f"the observed period {check.period:.4g} s needs J = {j:.4g} kg m², less than "
+               f"the dry inertia {rig.inertia:.4g} kg m²")
+        check_not_negative(v[0], f"{setup.dof} added {what} of the free decay [{units[0]}]",
+                           track.path, hint=f"{why}: check the setup's inertia, masses and "
+                                            "distances, the frame rate and the track")
+        notes += (f"negative added {what} {v[0]:.4g} {units[0]}: {why}; kept "
+                  "(--allow-negative)",)
     zeta_fit = float(v[1] * rig.length ** 2 / (2 * math.sqrt(rig.restoring * j))) if j > 0 \
         else float("nan")
     u_max = fit.u_max if rig.kind == "pendulum" else fit.u_max * (size or 0.0) / 2

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-from scipy import integrate, optimize, signal, stats
+from scipy import integrate, optimize, signal, special
 
 from auvmodel.parsers.errors import AuvModelWarning, FitError, FitWarning
 
@@ -161,6 +161,7 @@ def cross_check(t, theta) -> CrossCheck:
     period = period_se = None
     if len(crossings) >= 3:
         k = np.arange(len(crossings))
+        from scipy import stats             # only here: a second of import
         res = stats.linregress(k, crossings)
         period, period_se = 2.0 * res.slope, 2.0 * res.stderr
     elif len(crossings) == 2:
@@ -235,7 +236,7 @@ def fit_ode(t, theta, rig: RigTerms, damping: Damping = "both",
         cov = np.full((p, p), np.nan)
     stderr = np.full(6, np.nan)
     stderr[active] = np.sqrt(np.clip(np.diag(cov), 0, None))
-    tq = float(stats.t.ppf(0.975, dof_t))
+    tq = float(special.stdtrit(dof_t, 0.975))
     ci = np.column_stack([sol.x_phys - tq * stderr, sol.x_phys + tq * stderr])
     for k in range(6):
         if k not in active:

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from typing import Literal, Sequence
 
 import numpy as np
-from scipy import stats
+from scipy import special
 
 from auvmodel.parsers.errors import FitError
 from auvmodel.parsers.records import DOFS, ROTATIONAL
@@ -59,7 +59,7 @@ def _mean_block(x) -> dict:
     out = {"mean": float(x.mean()), "n": n}
     if n > 1:
         sd = float(x.std(ddof=1))
-        half = float(stats.t.ppf(0.975, n - 1)) * sd / math.sqrt(n)
+        half = float(special.stdtrit(n - 1, 0.975)) * sd / math.sqrt(n)
         out.update({"std": sd, "spread_percent": 100 * sd / abs(x.mean()),
                     "ci95": [out["mean"] - half, out["mean"] + half],
                     "range": [float(x.min()), float(x.max())]})
@@ -90,6 +90,7 @@ def summarize_runs(runs: Sequence[RunValues], select: Select = "all",
     xs = np.array([r.kc if use_kc else r.group_value for r in runs], float)
     trend = {"against": "KC" if use_kc else "group value"}
     if len(np.unique(xs)) >= 2:
+        from scipy import stats             # only here: a second of import
         res = stats.linregress(xs, am)
         change = res.slope * (xs.max() - xs.min()) / abs(am.mean())
         trend.update({"slope": float(res.slope), "slope_stderr": float(res.stderr),

@@ -3,11 +3,14 @@
 Rules (stated once, used by identification and validation alike):
 
 * the grid is uniform at ``rate`` [Hz] (default: the fastest velocity channel's median
-  rate), from the latest channel start to the earliest channel end; time starts at 0;
+  rate), from the latest channel start (moved to the fastest velocity channel's next
+  sample, so that its samples fall on grid points) to the earliest channel end; time
+  starts at 0;
 * velocities and attitude are interpolated linearly between their own samples (a DVL at
   10 Hz is not held as a staircase: that would delay it by half a sample);
 * τ is held from each sample on (zero-order hold), as a thruster command is applied; the
-  replay takes over each grid step the mean of that held τ (its impulse over the step);
+  replay takes over each grid step the line with that held τ's impulse and first moment
+  (:func:`step_moments`), so a command switching between grid points acts when it did;
 * a gap — a channel step longer than ``gap_factor`` (default 5) times its median step —
   splits the log into segments; samples inside a gap are not used.
 
@@ -18,13 +21,14 @@ points), which smooths the DVL/IMU noise before differentiation.
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from scipy.signal import savgol_filter
 
 from auvmodel.parsers.errors import FitError, FitWarning
-from auvmodel.parsers.trajectory_log import FORCES, VELOCITIES, TrajectoryLog
+from auvmodel.parsers.trajectory_log import (ATTITUDE, COMMAND, FORCES, VELOCITIES, Channel,
+                                             TrajectoryLog)
 
 SG_ORDER = 3
 DEFAULT_WINDOW = 0.5         # [s] Savitzky–Golay window
@@ -47,6 +51,11 @@ class Series:
     # the velocity samples as logged, per DOF (grid time [s], value) or None: output error
     # compares the prediction with these, not with their interpolation onto the grid
     samples: tuple = ()
+    # thruster commands ``cmd:KEY`` held on the grid (as logged; unit in command_units)
+    commands: dict = field(default_factory=dict)
+    command_units: dict = field(default_factory=dict)
+    tau_from: str = "logged"                 # or "commands" (through the spec's thrusters)
+    tau_slope: np.ndarray | None = None      # β of τ over each step (:func:`step_moments`)
 
     @property
     def dt(self) -> float:
@@ -74,11 +83,19 @@ def resample(log: TrajectoryLog, rate: float | None = None,
                        log.header_line)
     if not any(k in ch for k in FORCES):
         raise FitError("the log has no tau column (X Y Z K M N)", log.path, log.header_line,
-                       hint="log the applied thrust, or tau after the allocation")
+                       hint="log the applied thrust, or tau after the allocation, or thruster "
+                            "commands cmd:KEY with a spec that has the thrusters")
     used = [ch[k] for k in (*vel, *(k for k in FORCES if k in ch))]
     if rate is None:
         rate = 1.0 / min(_median_step(ch[k].times) for k in vel)
     start = max(c.times[0] for c in used)
+    # the grid in phase with the fastest velocity channel: its samples fall on grid points,
+    # where the prediction needs no interpolation (a quarter-step phase error of linear
+    # interpolation biases a fast DOF's inertia by a few standard errors on a long log)
+    fastest = ch[min(vel, key=lambda k: _median_step(ch[k].times))].times
+    later = fastest[fastest >= start]
+    if later.size and later[0] - start < 1.0 / rate:
+        start = float(later[0])
     stop = min(c.times[-1] for c in used)
     if stop - start < 10.0 / rate:
         raise FitError("the channels of the log do not overlap in time", log.path,
@@ -97,19 +114,14 @@ def resample(log: TrajectoryLog, rate: float | None = None,
                 t0, t1 = float(c.times[i]), float(c.times[i + 1])
                 gaps.append((t0, t1, name))
                 bad |= (grid > t0) & (grid < t1)
-    tau, tau_step = np.zeros((n, 6)), np.zeros((n, 6))
+    tau, tau_step, tau_slope = np.zeros((n, 6)), np.zeros((n, 6)), np.zeros((n, 6))
     for k, name in enumerate(FORCES):
         if name in ch:
             c = ch[name]
             idx = np.searchsorted(c.times, grid, side="right") - 1
             tau[:, k] = c.values[np.clip(idx, 0, None)]
-            # the replay takes the mean of the held τ over each step (its impulse / dt):
-            # commands switch between grid points, and holding the value at t_k would shift
-            # every switch by up to one step, a residual far above the sensor noise
-            knots = np.r_[c.times, c.times[-1] + 1.0]
-            impulse = np.r_[0.0, np.cumsum(c.values * np.diff(knots))]
-            cum = np.interp(np.r_[grid, grid[-1] + 1.0 / rate], knots, impulse)
-            tau_step[:, k] = np.diff(cum) * rate
+            tau_step[:, k], tau_slope[:, k] = step_moments(c.times - start, c.values,
+                                                           grid - start, 1.0 / rate)
     att = None
     if all(a in ch for a in ("phi", "theta")):
         att = np.zeros((n, 3))
@@ -140,9 +152,52 @@ def resample(log: TrajectoryLog, rate: float | None = None,
         for t0, t1, _ in gaps:
             keep &= ~((c.times > t0) & (c.times < t1))
         samples.append((tg[keep], c.values[keep]))
+    commands = {}
+    for name, c in ch.items():
+        if name.startswith(COMMAND) and c.times.size:
+            idx = np.searchsorted(c.times, grid, side="right") - 1
+            commands[name[len(COMMAND):]] = np.where(idx >= 0, c.values[np.clip(idx, 0, None)],
+                                                     np.nan)
     return Series(log.path, grid - start, nu, tau, tau_step, att, tuple(segs),
                   tuple(name in vel for name in VELOCITIES), tuple(gaps), float(start),
-                  tuple(samples))
+                  tuple(samples), commands,
+                  {k: log.units.get(COMMAND + k, "1") for k in commands}, "logged", tau_slope)
+
+
+def step_moments(times: np.ndarray, values: np.ndarray, grid: np.ndarray, dt: float
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """Mean μ and slope β of the held τ over each grid step [t_k, t_k + dt): the line
+    μ + β (s/dt − 1/2) with the same impulse and first moment as the held τ.
+
+    Commands switch between grid points.  Holding τ(t_k) would shift every switch by up to
+    a step; its mean alone (the impulse) still starts the response up to half a step early
+    — for a roll time constant of 0.5 s at 50 Hz that biases the inertia by a few standard
+    errors of a 10-minute log.  The matched line (β = 12 (m₁ − μ/2), m₁ the first moment
+    / dt²) puts the switch where it was to second order in dt."""
+    knots = np.r_[times, max(times[-1], grid[-1]) + 2 * dt]
+    seg = np.diff(knots)
+    impulse = np.r_[0.0, np.cumsum(values * seg)]
+    moment = np.r_[0.0, np.cumsum(values * (knots[1:] ** 2 - knots[:-1] ** 2) / 2)]
+    ends = np.r_[grid, grid[-1] + dt]
+    i = np.clip(np.searchsorted(knots, ends, side="right") - 1, 0, values.size - 1)
+    before = ends < knots[0]
+    part = np.where(before, 0.0, ends - knots[i])
+    cum_i = np.where(before, 0.0, impulse[i] + values[i] * part)
+    cum_m = np.where(before, 0.0, moment[i] + values[i] * (ends ** 2 - knots[i] ** 2) / 2)
+    d_i, d_m = np.diff(cum_i), np.diff(cum_m)
+    mean = d_i / dt
+    m1 = (d_m - grid * d_i) / dt ** 2
+    return mean, 12.0 * (m1 - mean / 2)
+
+
+def shift_motion(log: TrajectoryLog, offset: float) -> TrajectoryLog:
+    """The log with its velocity and attitude stamps moved back by ``offset`` [s]: a sensor
+    whose sample stamped t measured the vehicle at t − offset (τ's clock is the reference)."""
+    if offset == 0:
+        return log
+    moved = {n: Channel(n, c.times - offset, c.values, c.lines) if n in VELOCITIES + ATTITUDE
+             else c for n, c in log.channels.items()}
+    return TrajectoryLog(log.path, moved, log.units, log.header_line, log.format)
 
 
 def window_points(window: float, dt: float) -> int:
@@ -179,7 +234,24 @@ def select(series: Series, start: float | None = None, stop: float | None = None
                      x[1][(x[0] >= t_lo) & (x[0] <= t_hi)]) for x in series.samples)
     return Series(series.path, series.t[lo:hi] - t_lo, series.nu[lo:hi],
                   series.tau[lo:hi], series.tau_step[lo:hi], att, segs, series.dofs_logged,
-                  series.gaps, series.t0 + t_lo, samples)
+                  series.gaps, series.t0 + t_lo, samples,
+                  {k: v[lo:hi] for k, v in series.commands.items()}, series.command_units,
+                  series.tau_from, None if series.tau_slope is None
+                  else series.tau_slope[lo:hi])
+
+
+def with_segments(series: Series, segments: list[tuple[int, int]]) -> Series:
+    """The series with only the parts of its segments inside ``segments`` (grid indices
+    [start, stop)) kept: gaps stay split, pieces under 10 points are dropped."""
+    out = []
+    for a, b in series.segments:
+        for c, d in segments:
+            lo, hi = max(a, c), min(b, d)
+            if hi - lo >= 10:
+                out.append((lo, hi))
+    if not out:
+        raise FitError(f"{series.path}: no segment left", hint="check --segments")
+    return replace(series, segments=tuple(out))
 
 
 def windows(series: Series, length: float) -> list[tuple[int, int]]:

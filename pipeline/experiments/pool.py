@@ -17,12 +17,41 @@ from dataclasses import dataclass
 import numpy as np
 
 from auvmodel.parsers.errors import AssumptionWarning, FitError
-from auvmodel.parsers.records import DOFS, CfdConventions
+from auvmodel.parsers.records import DOFS, ROTATIONAL, CfdConventions
 from auvmodel.parsers.thrust import ThrustTable
 from auvmodel.parsers.timing import TimingLog, TimingRun
 
 from auvmodel.pipeline.damping.fit import DampingFit, fit_sweep
 from auvmodel.pipeline.damping.sweep import DragSweep, InputFile
+
+
+# Speeds a vehicle in a test pool can reach.  Small ROVs and AUVs run at 0.1-2 m/s and
+# the fastest survey AUVs at about 5 m/s, so 10 m/s is never a pool run: a distance in cm
+# read as m (×100) or a time in frames read as seconds gives such speeds.  Likewise
+# 2 turns a second (4π rad/s) for a rotation.  Below 1 mm/s (or 0.001 rad/s) a run is
+# equally doubtful (m read as mm): warned, as a slow run can be real.
+MAX_SPEED = {"translation": 10.0, "rotation": 4.0 * math.pi}    # [m/s], [rad/s]
+MIN_SPEED = 1e-3
+
+
+def check_speed(run: "PoolRun") -> None:
+    """Refuse a run whose speed no vehicle reaches in a pool (module constants, why)."""
+    rotational = run.dof in ROTATIONAL
+    limit = MAX_SPEED["rotation" if rotational else "translation"]
+    unit, dist = ("rad/s", "rad") if rotational else ("m/s", "m")
+    src = run.source
+    line = src.lines.get("distance", src.line)
+    said = (f"distance {run.distance:g} {dist} in {run.elapsed:.4g} s gives "
+            f"{run.speed:.4g} {unit}")
+    if run.speed > limit:
+        raise FitError(f"run '{run.run}': {said}, faster than any vehicle in a pool "
+                       f"({limit:.3g} {unit})", src.path, line,
+                       hint="check the units: write them in the header, e.g. 'distance (cm)' "
+                            "or 't_start (ms)', and that frames are not given as seconds")
+    if run.speed < MIN_SPEED:
+        warnings.warn(f"{src.path}:{line}: run '{run.run}': {said}, slower than "
+                      f"{MIN_SPEED:g} {unit}; check the units (distance in mm read as m?)",
+                      AssumptionWarning, stacklevel=3)
 
 
 @dataclass(frozen=True)
@@ -52,6 +81,7 @@ def pool_runs(log: TimingLog, table: ThrustTable | None = None,
         out.append(PoolRun(r.run, r.dof, r.direction, r.thrust_value(table) * factor,
                            r.elapsed, sigma, r.distance, r.distance / r.elapsed, rate,
                            f"{r.path}:{r.line}", r))
+        check_speed(out[-1])
     return out
 
 
@@ -103,7 +133,7 @@ def monte_carlo(runs: list[PoolRun], dof: str, model: str, draws: int = 2000,
 
 def widen(fit: DampingFit, mc: dict[int, np.ndarray]) -> dict:
     """Intervals with the timing uncertainty added in quadrature to the fit's."""
-    from scipy import stats
+    from scipy import special
     out = {}
     for d in fit.directions:
         key = "positive" if d.direction > 0 else "negative"
@@ -115,7 +145,7 @@ def widen(fit: DampingFit, mc: dict[int, np.ndarray]) -> dict:
                 continue
             sd_mc = float(np.std(draws[:, k], ddof=1))
             dof = max(d.n_points - d.p, 1)
-            t = float(stats.t.ppf(0.975, dof))
+            t = float(special.stdtrit(dof, 0.975))
             se = math.hypot(c.stderr or 0.0, sd_mc)
             entry[term] = {"stderr_fit": c.stderr, "stderr_timing": sd_mc, "stderr": se,
                            "ci95": [c.value - t * se, c.value + t * se],

@@ -22,6 +22,7 @@ from auvmodel.parsers.errors import AssumptionWarning
 from auvmodel.parsers.records import DOFS
 
 from auvmodel.pipeline.experiments.log_series import DEFAULT_WINDOW, Series, smooth, windows
+from auvmodel.pipeline.experiments.output_error import step_mean, step_slope
 from auvmodel.pipeline.experiments.replay import pad_windows, replay
 from auvmodel.pipeline.vehicle.plant import Vehicle, restoring_force
 
@@ -65,6 +66,7 @@ def predict(v: Vehicle, series: Series, horizon: float = 60.0,
     nu_s, _ = smooth(series, window)
     wins = list(series.segments) if horizon <= 0 else windows(series, horizon)
     tau, mask = pad_windows(series.tau_step, wins)
+    slope = None if series.tau_slope is None else pad_windows(series.tau_slope, wins)[0]
     g = None
     if v.weight or v.buoyancy:
         if series.attitude is None:
@@ -76,14 +78,17 @@ def predict(v: Vehicle, series: Series, horizon: float = 60.0,
             att = series.attitude
         eta = np.zeros((series.t.size, 6))
         eta[:, 3:] = att
-        g = pad_windows(np.array([restoring_force(v, e) for e in eta]), wins)[0]
+        g_k = np.array([restoring_force(v, e) for e in eta])
+        g = pad_windows(step_mean(g_k), wins)[0]
+        g_slope = pad_windows(step_slope(g_k), wins)[0]
+        slope = -g_slope if slope is None else slope - g_slope
     free = np.array(series.dofs_logged, float)
     nu0 = nu_s[[a for a, _ in wins]] * free
     lx = v.linear_cross if v.linear_cross is not None and np.any(v.linear_cross) else None
     qx = v.quadratic_cross if v.quadratic_cross is not None and np.any(v.quadratic_cross) \
         else None
     out = replay(v.mass[None], v.linear[None], v.quadratic[None], tau, nu0, series.dt, g,
-                 lx, qx)[0]
+                 lx, qx, slope=slope)[0]
     pred = np.full((series.t.size, 6), np.nan)
     for i, (a, b) in enumerate(wins):
         pred[a:b] = out[i, :b - a]

@@ -28,7 +28,8 @@ from scipy.integrate import solve_ivp
 
 from auvmodel.parsers.errors import AuvModelError
 
-from auvmodel.pipeline.vehicle.plant import Vehicle, compensation, derivatives
+from auvmodel.pipeline.vehicle.plant import Vehicle, compensation
+from auvmodel.pipeline.simulation.simulate import history, state_derivative, state_of
 from auvmodel.pipeline.vehicle.thrusters import Thrusters
 
 
@@ -66,7 +67,8 @@ class ActuatorChain:
 
 @dataclass(frozen=True, eq=False)
 class ActuatedRun:
-    """t [s], η (n×6), ν (n×6), commands and thrusts (n×k), τ requested and applied (n×6)."""
+    """t [s], η (n×6, Euler angles from q), ν (n×6), commands and thrusts (n×k), τ
+    requested and applied (n×6), q (n×4, the attitude quaternion)."""
     t: np.ndarray
     eta: np.ndarray
     nu: np.ndarray
@@ -74,9 +76,13 @@ class ActuatedRun:
     thrust: np.ndarray
     tau_requested: np.ndarray
     tau_applied: np.ndarray
+    q: np.ndarray | None = None
 
     def __post_init__(self):
-        for name in ("t", "eta", "nu", "commands", "thrust", "tau_requested", "tau_applied"):
+        for name in ("t", "eta", "nu", "commands", "thrust", "tau_requested", "tau_applied",
+                     "q"):
+            if getattr(self, name) is None:
+                continue
             a = np.array(getattr(self, name), float, copy=True)
             a.setflags(write=False)
             object.__setattr__(self, name, a)
@@ -85,8 +91,8 @@ class ActuatedRun:
 def simulate_actuated(v: Vehicle, chain: ActuatorChain, tau, duration: float,
                       dt: float = 0.01, compensated: bool = False, eta0=None, nu0=None,
                       ) -> ActuatedRun:
-    """Integrate M ν̇ + C(ν)ν + D(ν)ν + g(η) = T·f(c), η̇ = J(Θ)ν with the chain's lagged
-    commands c as states, from rest (or η₀, ν₀) for ``duration`` [s].
+    """Integrate M ν̇ + C(ν)ν + D(ν)ν + g(q) = T·f(c), ṗ = R(q)ν₁, q̇ = T_q(q)ν₂ (the
+    attitude as a quaternion, :mod:`.simulate`) with the chain's lagged commands c as states, from rest (or η₀, ν₀) for ``duration`` [s].
 
     ``tau`` is the requested τ (constant 6-vector or a function of t); ``compensated``
     subtracts the compensators' τ_com (seed 000 eq. 21) before the allocation, so the
@@ -98,35 +104,35 @@ def simulate_actuated(v: Vehicle, chain: ActuatorChain, tau, duration: float,
     th = chain.thrusters
     tc = th.time_constants
     lagged = np.flatnonzero(tc > 0)
-    eta0 = np.zeros(6) if eta0 is None else np.asarray(eta0, float)
-    nu0 = np.zeros(6) if nu0 is None else np.asarray(nu0, float)
 
     def request(t, nu):
         req = np.asarray(tau_f(t), float)
         return req - compensation(v, nu) if compensated else req
 
     def commands(t, x):
-        c = chain.desired_commands(request(t, x[6:12])).copy()
-        c[lagged] = x[12:]
+        c = chain.desired_commands(request(t, x[7:13])).copy()
+        c[lagged] = x[13:]
         return c
 
     def rhs(t, x):
-        c_d = chain.desired_commands(request(t, x[6:12]))
-        de, dn = derivatives(v, x[:6], x[6:12], chain.wrench(commands(t, x)))
-        return np.r_[de, dn, (c_d[lagged] - x[12:]) / tc[lagged]]
+        c_d = chain.desired_commands(request(t, x[7:13]))
+        dx = state_derivative(v, x[:13], chain.wrench(commands(t, x)))
+        return np.r_[dx, (c_d[lagged] - x[13:]) / tc[lagged]]
 
     t_eval = np.arange(0.0, duration + 0.5 * dt, dt)
-    x0 = np.r_[eta0, nu0, np.zeros(lagged.size)]
+    x0 = np.r_[state_of(eta0, nu0), np.zeros(lagged.size)]
     sol = solve_ivp(rhs, (0.0, t_eval[-1]), x0, t_eval=t_eval, max_step=dt * 10,
                     rtol=1e-9, atol=1e-11)
     if not sol.success:
-        raise RuntimeError(f"integration failed: {sol.message}")
+        raise AuvModelError(f"the integration failed at t = {sol.t[-1]:.4g} s: {sol.message}",
+                            hint="check the model (mass, damping) or shorten --dt")
     xs = sol.y.T
+    run = history(sol.t, xs[:, :13], "compensated" if compensated else "nonlinear")
     cmd = np.array([commands(t, x) for t, x in zip(sol.t, xs)])
     thrust = np.array([th.thrusts_at(c) for c in cmd])
-    req = np.array([request(t, x[6:12]) for t, x in zip(sol.t, xs)])
+    req = np.array([request(t, x[7:13]) for t, x in zip(sol.t, xs)])
     applied = thrust @ th.matrix.T
-    return ActuatedRun(sol.t, xs[:, :6], xs[:, 6:12], cmd, thrust, req, applied)
+    return ActuatedRun(sol.t, run.eta, run.nu, cmd, thrust, req, applied, run.q)
 
 
 __all__ = ["ActuatorChain", "ActuatedRun", "simulate_actuated"]

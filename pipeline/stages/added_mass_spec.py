@@ -51,6 +51,7 @@ def update_spec(spec: dict | None, sources: list[AddedMassSource], command: str,
                 threshold: float = 0.01, rho: float | None = None) -> dict:
     """A new spec with the sources in its added-mass section (owner per source), re-merged."""
     out = spec if spec is not None else specs.new_spec(rho=rho)
+    record_moves(out, sources, created=spec is None)
     for s in sources:
         out = put_block(out, "added_mass", s.name, s.block, OWNER)
     remerge_added_mass(out, threshold)
@@ -74,7 +75,33 @@ def update_spec(spec: dict | None, sources: list[AddedMassSource], command: str,
             warnings.warn(f"added-mass source {s.name} is only positive semi-definite "
                           f"({verdict.message}); exports keep it", MatrixWarning,
                           stacklevel=2)
-    assumed = [f"added-mass source {s.name}: matrix about the file's origin (no --origin-at)"
+    assumed = [f"added-mass source {s.name}: matrix about the file's origin (no --file-origin-at)"
                for s in sources if s.block["conventions"]["transfer"]["assumed"]]
     specs.record_command(out, command, assumed)
     return out
+
+
+def record_moves(spec: dict, sources: list[AddedMassSource], created: bool) -> None:
+    """Say in ``frame.reference_point`` which matrices were moved to it, from where.
+
+    ``--file-origin-at r`` places the file's origin at r from the reference point and moves the
+    matrix there (H(r)ᵀ·M·H(r)); the point is then the user's choice, not an assumption: a
+    spec created by this command records it as given (named as every command names an
+    unnamed point, :data:`spec.DEFAULT_REFERENCE_NAME`), an existing spec keeps its point
+    and gains the record of the move."""
+    moves = [{"source": s.name, "from": "the origin of the source's file",
+              "file_origin_at": list(map(float, s.block["conventions"]["transfer"]["r"])),
+              "rule": "H(r)^T M H(r)"}
+             for s in sources
+             if not s.block["conventions"]["transfer"].get("assumed", True)
+             and s.block.get("format") != "primitives"]
+    if not moves:
+        return
+    rp = spec.setdefault("frame", {}).setdefault("reference_point", {})
+    if created:
+        rp.update({"name": rp.get("name") or specs.DEFAULT_REFERENCE_NAME,
+                   "position": [0.0, 0.0, 0.0], "assumed": False,
+                   "note": "the point the added-mass matrices were moved to (--file-origin-at: "
+                           "the file's origin at r from it)"})
+    previous = [m for m in rp.get("moved") or [] if m["source"] not in {x["source"] for x in moves}]
+    rp["moved"] = previous + moves

@@ -21,12 +21,15 @@ def _mesh(path, rho, mesh_units):
     return mesh
 
 
-def near_surface_report(path: str, rho, depth: float, omegas, mesh_units=None) -> dict:
+def near_surface_report(path: str, rho, depth: float, omegas, mesh_units=None,
+                        progress=None) -> dict:
     from auvmodel.pipeline.added_mass.bem.surface import solve_near_surface
     return solve_near_surface(_mesh(path, rho, mesh_units), rho, depth,
-                              omegas=tuple(omegas)).as_block()
+                              omegas=tuple(omegas), progress=progress).as_block()
 
 
-def depth_study_report(path: str, rho, depths, mesh_units=None, tolerance=0.01) -> dict:
+def depth_study_report(path: str, rho, depths, mesh_units=None, tolerance=0.01,
+                       progress=None) -> dict:
     from auvmodel.pipeline.added_mass.bem.surface import depth_study
-    return depth_study(_mesh(path, rho, mesh_units), rho, depths, tolerance).as_block()
+    return depth_study(_mesh(path, rho, mesh_units), rho, depths, tolerance,
+                       progress=progress).as_block()

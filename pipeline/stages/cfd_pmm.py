@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from auvmodel.parsers.plausibility import check_not_negative
 from auvmodel.parsers.records import DOFS
 
 from auvmodel.pipeline.core import spec as specs
@@ -12,6 +13,8 @@ from auvmodel.pipeline.core.ownership import put_block
 from auvmodel.pipeline.stages.added_mass_spec import remerge_added_mass
 
 OWNER = "cfd pmm"
+_SIGN_HINT = ("check that the force columns are the force on the body, the --body-mass and "
+              "--restoring corrections, and that the start-up has been trimmed (--trim)")
 
 
 def put_pmm_sources(spec: dict | None, block: dict, command: str, rho: float | None = None
@@ -26,6 +29,8 @@ def put_pmm_sources(spec: dict | None, block: dict, command: str, rho: float | N
             continue
         name = f"pmm-{src['frequency_hz']:.4g}Hz"
         dof = src["row"]
+        check_not_negative(src["linear"], f"{name} {dof} damping (linear)", src["file"],
+                           hint=_SIGN_HINT)
         out = put_block(out, f"damping.{dof}", name, {
             "kind": "pmm", "rho": rho, "model": "linear at one frequency",
             "frequency_rad_s": src["frequency_rad_s"], "amplitude": src["amplitude"],
@@ -40,6 +45,9 @@ def put_pmm_sources(spec: dict | None, block: dict, command: str, rho: float | N
         written.append(f"damping.{dof}.{name}")
     for src in block["added_mass"]["sources"]:
         k, j = DOFS.index(src["row"]), DOFS.index(src["column"])
+        if k == j:                    # a cross term may have either sign; a diagonal not
+            check_not_negative(src["value"], f"pmm-{src['frequency_hz']:.4g}Hz {src['row']} "
+                               "added mass", src["file"], hint=_SIGN_HINT)
         m = np.zeros((6, 6))
         m[k, j] = src["value"]
         name = f"pmm-{src['row']}-{src['column']}-{src['frequency_hz']:.4g}Hz"

@@ -38,7 +38,7 @@ def compensate(spec: dict | None, dof: str, speed_range: tuple[float, float],
                refuse_violations: bool, command: str, use_intervals: bool = True):
     """Design the compensator and write it into ``spec`` (a new one when ``None``)."""
     if (model_name is None) == (model is None):
-        raise CompensatorError("give exactly one of --model NAME and --model-coeffs LIN QUAD")
+        raise CompensatorError("give exactly one of --source NAME and --model-coeffs LIN QUAD")
     if nominal is not None:
         nom = Coeffs(*nominal)
     elif spec is not None:
@@ -47,7 +47,7 @@ def compensate(spec: dict | None, dof: str, speed_range: tuple[float, float],
         raise CompensatorError("no nominal model: give a SPEC or --nominal-coeffs LIN QUAD")
     if model_name is not None:
         if spec is None:
-            raise CompensatorError("--model NAME needs a SPEC to find the source in")
+            raise CompensatorError("--source NAME needs a SPEC to find the source in")
         mod = model_from_spec(spec, dof, model_name)
     else:
         mod = Coeffs(*model)

@@ -3,6 +3,12 @@
 ``read_sources`` turns each input (sweep table, sweep file, published fits) into source
 blocks; ``update_spec`` puts them into a new or existing spec under the ownership rule and
 re-merges every DOF it touched.  The CLI's ``fit-damping`` is one call of ``fit_damping``.
+
+Long inputs: the fit uses every point (vectorised; above ``fit.GRAM_ROWS`` points through
+the normal equations, so memory stays a few columns), but a source keeps its points in the
+spec only up to MAX_STORED_POINTS per direction; beyond that ``points_binned`` holds the
+bounded summary described at MAX_STORED_POINTS, so a million-row table gives a spec of a
+few kilobytes that still names the input (sha256) and its row count.
 """
 from __future__ import annotations
 
@@ -14,6 +20,7 @@ import numpy as np
 
 from auvmodel.parsers import registry
 from auvmodel.parsers.errors import ConventionError, FitError
+from auvmodel.parsers.plausibility import check_density
 from auvmodel.parsers.records import (CfdConventions, PublishedFits, SweepFile, Table)
 from auvmodel.parsers.sweepfile import parse_conventions
 
@@ -72,7 +79,55 @@ def _coef(c) -> dict:
     return out
 
 
-def _direction_block(d: DirectionFit, uncertainties: dict[str, float]) -> dict:
+# The spec keeps every point of a sweep of up to MAX_STORED_POINTS points.  A longer sweep
+# (a table of a million rows) is kept as a bounded summary: its points binned by |speed|
+# into SUMMARY_BINS equal bins from 0 to the largest speed, each bin with its point count,
+# mean speed, mean force, force spread and mean residual, beside the row count and the
+# sha256 of the input the points came from.  The fit itself always uses every point.
+MAX_STORED_POINTS = 200
+SUMMARY_BINS = 50
+
+
+def binned_points(speeds, forces, residuals, bins: int = SUMMARY_BINS) -> list[dict]:
+    """The points binned by speed (non-empty bins only), in one vectorised pass."""
+    v = np.asarray(speeds, float)
+    top = float(v.max()) if len(v) else 0.0
+    if top <= 0:
+        index = np.zeros(len(v), dtype=np.int64)
+    else:
+        index = np.minimum((v / top * bins).astype(np.int64), bins - 1)
+    count = np.bincount(index, minlength=bins)
+
+    def mean(x):
+        return np.bincount(index, weights=x, minlength=bins) / np.maximum(count, 1)
+    f = np.asarray(forces, float)
+    f_mean = mean(f)
+    f_var = mean((f - f_mean[index]) ** 2)          # two passes: no cancellation
+    v_mean, res_mean = mean(v), mean(np.asarray(residuals, float))
+    width = top / bins
+    out = []
+    for k in np.flatnonzero(count):
+        out.append({"speed": float(v_mean[k]), "force": float(f_mean[k]),
+                    "force_std": float(np.sqrt(f_var[k])),
+                    "residual": float(res_mean[k]), "count": int(count[k]),
+                    "bin": [float(k * width), float((k + 1) * width)]})
+    return out
+
+
+def _points_block(d: DirectionFit, uncertainties: dict[str, float],
+                  inputs: list[dict]) -> dict:
+    if d.n_points <= MAX_STORED_POINTS:
+        return {"points": _point_list(d, uncertainties)}
+    return {"points_binned": {
+        "rule": f"more than {MAX_STORED_POINTS} points: binned by |speed| into "
+                f"{SUMMARY_BINS} equal bins from 0 to the largest speed (the fit used every "
+                "point)",
+        "rows": d.n_points,
+        "inputs": [{"path": i["path"], "sha256": i["sha256"]} for i in inputs],
+        "bins": binned_points(d.speeds, d.forces, d.residuals)}}
+
+
+def _point_list(d: DirectionFit, uncertainties: dict[str, float]) -> list[dict]:
     points = []
     for v, r, res, w in zip(d.speeds, d.forces, d.residuals, d.where or [""] * len(d.speeds)):
         point = {"speed": float(v), "force": float(r), "residual": float(res)}
@@ -81,10 +136,17 @@ def _direction_block(d: DirectionFit, uncertainties: dict[str, float]) -> dict:
         if w:
             point["at"] = _where(w)
         points.append(point)
+    return points
+
+
+def _direction_block(d: DirectionFit, uncertainties: dict[str, float],
+                     inputs: list[dict]) -> dict:
     return {"model": d.model, "linear": _coef(d.linear), "quadratic": _coef(d.quadratic),
-            "rmse": d.rmse, "rms": d.rms, "n_points": d.n_points,
+            # not computable (as many terms as observations): null, never NaN in a spec
+            "rmse": d.rmse if np.isfinite(d.rmse) else None,
+            "rms": d.rms if np.isfinite(d.rms) else None, "n_points": d.n_points,
             "n_observations": d.n_observations, "p": d.p,
-            "speed_range": list(d.speed_range), "points": points}
+            "speed_range": list(d.speed_range), **_points_block(d, uncertainties, inputs)}
 
 
 def _symmetric(fit: DampingFit) -> dict:
@@ -104,14 +166,16 @@ def _conventions_block(conv: CfdConventions) -> dict:
 
 
 def sweep_block(sweep: DragSweep, fit: DampingFit, model: str) -> dict:
-    unc = {w: float(u) for w, u in zip(sweep.where, sweep.uncertainties) if u}
+    unc = {sweep.where[int(i)]: float(sweep.uncertainties[i])
+           for i in np.flatnonzero(sweep.uncertainties)}
+    inputs = [{"path": display_path(i.path), "sha256": i.sha256, "read_as": i.read_as}
+              for i in sweep.inputs]
     block = {"kind": sweep.kind, "code": sweep.code, "rho": sweep.rho, "model": model,
              "symmetric": _symmetric(fit),
-             "directions": {DIRECTION_KEYS[d.direction]: _direction_block(d, unc)
+             "directions": {DIRECTION_KEYS[d.direction]: _direction_block(d, unc, inputs)
                             for d in fit.directions},
              "conventions": _conventions_block(sweep.conventions),
-             "inputs": [{"path": display_path(i.path), "sha256": i.sha256, "read_as": i.read_as}
-                        for i in sweep.inputs]}
+             "inputs": inputs}
     if sweep.runs:
         block["runs"] = [{"file": display_path(r.file), "speed": r.speed, "value": r.value,
                           "uncertainty": r.uncertainty, "status": r.status, "used": r.used,
@@ -216,8 +280,10 @@ def read_sources(files: list[str], opts: FitDampingOptions) -> list[SourceResult
 
 def _rho(file_rho, opt_rho, path):
     if file_rho is not None and opt_rho is not None and file_rho != opt_rho:
-        raise ConventionError(f"the file states rho = {file_rho:g} but --rho is {opt_rho:g}",
-                              path)
+        raise ConventionError(f"the file states rho = {file_rho:g} but --input-rho is "
+                              f"{opt_rho:g}", path,
+                              hint="drop --input-rho (the file's is used); --rho sets the "
+                                   "spec's density, to which the file's is scaled")
     return file_rho if file_rho is not None else opt_rho
 
 
@@ -248,6 +314,7 @@ def update_spec(spec: dict | None, results: list[SourceResult], command: str,
         spec = specs.new_spec(vehicle, rho, None, reference_point)
     else:
         spec = copy.deepcopy(spec)               # the caller's spec is never changed
+        check_density((spec.get("fluid") or {}).get("rho"), "the spec's fluid.rho")
         specs.require_same_fluid(spec, spec_rho, command)
         if spec_rho is not None:
             spec["fluid"]["rho"] = spec_rho
@@ -271,8 +338,8 @@ def _reference_from_inputs(results: list[SourceResult]) -> dict:
     if len(points) > 1:
         raise ConventionError("the inputs take moments about different points",
                               hint="give the spec's reference point with --reference-point")
-    return {"name": "origin", "position": [0.0, 0.0, 0.0], "assumed": True,
-            "note": "no reference point given: the origin of the inputs"}
+    return {"name": specs.DEFAULT_REFERENCE_NAME, "position": [0.0, 0.0, 0.0],
+            "assumed": True, "note": "no reference point given: the origin of the inputs"}
 
 
 def fit_damping(files: list[str], opts: FitDampingOptions, spec: dict | None, command: str,

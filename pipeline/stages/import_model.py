@@ -24,6 +24,7 @@ import numpy as np
 
 from auvmodel.parsers import registry
 from auvmodel.parsers.errors import AssumptionWarning, AuvModelError
+from auvmodel.parsers.plausibility import check_density
 from auvmodel.parsers.records import DOFS
 
 from auvmodel.pipeline.added_mass.sources import AddedMassSource, checks_block
@@ -77,11 +78,16 @@ def read_mass_properties(path: str) -> MassProperties:
     for k in d:
         if k not in known | {"auvmodel_mass_properties", "note"}:
             raise doc.error(f"unknown key '{k}'", k, hint=f"allowed: {', '.join(sorted(known))}")
-    t = lambda k: None if d.get(k) is None else tuple(d[k])        # noqa: E731
-    return MassProperties(d.get("mass"), t("cg"), t("inertia"),
-                          None if d.get("inertia_tensor") is None else tuple(
-                              tuple(r) for r in d["inertia_tensor"]),
-                          d.get("volume"), t("cb"), d.get("rho"), d.get("g"),
+    t = lambda k: schema.numbers(doc, d.get(k), k, length=3, optional=True)  # noqa: E731
+    num = lambda k: schema.number(doc, d.get(k), k, optional=True)           # noqa: E731
+    tensor = d.get("inertia_tensor")
+    if tensor is not None:
+        if not isinstance(tensor, list) or len(tensor) != 3:
+            raise doc.error("'inertia_tensor' must be 3 rows of 3 numbers", "inertia_tensor")
+        tensor = tuple(schema.numbers(doc, r, "inertia_tensor", i, length=3)
+                       for i, r in enumerate(tensor))
+    return MassProperties(num("mass"), t("cg"), t("inertia"), tensor,
+                          num("volume"), t("cb"), num("rho"), num("g"),
                           bool(d.get("neutrally_buoyant", False)), str(path))
 
 
@@ -131,6 +137,8 @@ def import_model(path: str, spec: dict | None, command: str, *, format: str | No
     sha = InputFile.of(path, "").sha256
     inputs = [{"path": display_path(path), "sha256": sha, "read_as": model.format}]
     rho = mp.rho if mp.rho is not None else model.rho
+    check_density(rho, "rho" if mp.rho is not None else "the model's fluid density",
+                  None if mp.rho is not None else path)
     g = mp.g
     out = spec if spec is not None else specs.new_spec(
         mp.__dict__.get("vehicle") or model.model_name or name, rho, g,

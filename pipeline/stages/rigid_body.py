@@ -75,3 +75,46 @@ def put_rigid_body(spec: dict | None, command: str, rho=None, g=None, **kwargs) 
     refresh_totals(out)
     specs.record_command(out, command, [])
     return out
+
+
+def rigid_body_report(spec: dict) -> str:
+    """What the block means for a control engineer: mass, CG, CB, W, B, W − B and the
+    restoring arm.  A submerged body's righting moment is B·BG·sin φ (or θ) with
+    BG = z_G − z_B (z down; positive: CG below CB, stable); its waterplane is zero, so the
+    metacentric heights reduce to GM_T = GM_L = BG (Fossen 2021 §4.1 with BM = 0)."""
+    rb = spec.get("rigid_body") or {}
+    fluid = spec.get("fluid") or {}
+    lines = [f"mass {rb['mass']:.6g} kg, CG [{_xyz(rb['r_g'])}] m "
+             f"(about {((spec.get('frame') or {}).get('reference_point') or {}).get('name', 'the reference point')})"]
+    if rb.get("r_b") is not None:
+        lines.append(f"CB [{_xyz(rb['r_b'])}] m, volume "
+                     + ("unknown" if rb.get("volume") is None else f"{rb['volume']:.6g} m^3"))
+    w, b = rb.get("weight"), rb.get("buoyancy")
+    if w is None:
+        lines.append("W, B: unknown (give --g, and --rho with --volume, for W = m g, B = rho g V)")
+    else:
+        lines.append(f"W = m g = {w:.6g} N (g = {fluid.get('g'):.6g} m/s^2)")
+        if b is None:
+            lines.append("B: unknown (needs --rho and --volume)")
+        else:
+            net = w - b
+            net = 0.0 if abs(net) <= 1e-9 * max(abs(w), abs(b)) else net   # rounding only
+            trim = ("heavy: sinks" if net > 0 else "light: rises" if net < 0 else
+                    "neutrally buoyant")
+            lines.append(f"B = rho g V = {b:.6g} N (rho = {fluid.get('rho'):.6g} kg/m^3)")
+            lines.append(f"W - B = {net:.6g} N ({trim}; {100 * net / w:.3g} % of W)"
+                         if net else f"W - B = 0 N ({trim})")
+    if rb.get("r_b") is not None:
+        bg = float(rb["r_g"][2]) - float(rb["r_b"][2])
+        state = "stable" if bg > 0 else "unstable" if bg < 0 else "neutral"
+        lines.append(f"BG = z_G - z_B = {bg:.6g} m ({state} in roll and pitch; fully "
+                     "submerged: no waterplane, so GM_T = GM_L = BG)")
+        if b is not None:
+            lines.append(f"righting moment B BG sin(angle) = {b * bg:.6g} N m x sin(phi or theta)")
+    else:
+        lines.append("BG: unknown (give --cb for the restoring arm)")
+    return "\n".join(lines) + "\n"
+
+
+def _xyz(v) -> str:
+    return ", ".join(f"{float(x):.6g}" for x in v)

@@ -43,6 +43,7 @@ class UncertaintyOptions:
     compensate: bool = True
     scheduler: object = None
     chunk: int = 2000
+    progress: object = None            # a pipeline.core.progress reporter (the sampling)
 
 
 def _pid(value) -> Pid:
@@ -74,7 +75,8 @@ def run(spec: dict, opts: UncertaintyOptions):
                     bode_dofs=bode, series=True)
     res = run_study(v, pset, man, StudyOptions(opts.samples, opts.design, opts.seed,
                                                opts.corners, opts.sensitivity_samples,
-                                               opts.measure_next, opts.chunk, opts.scheduler))
+                                               opts.measure_next, opts.chunk, opts.scheduler,
+                                               progress=opts.progress))
     stats = statistics(res)
     failed = int(np.sum(res.samples["finite"] == 0))
     doc = {

@@ -11,12 +11,12 @@ from __future__ import annotations
 import copy
 from dataclasses import dataclass
 
-from auvmodel.pipeline.core.provenance import InputFile
 from auvmodel.pipeline.experiments.log_series import DEFAULT_WINDOW
 from auvmodel.pipeline.experiments.validation import Validation, validate_series
-from auvmodel.pipeline.stages.trajectory import FAMILY, read_series
+from auvmodel.pipeline.experiments.commands import CommandOptions
+from auvmodel.pipeline.stages.trajectory import log_inputs, read_series, segment_spans
+from auvmodel.pipeline.vehicle.thrusters import thrusters_from_spec
 from auvmodel.pipeline.vehicle.plant import vehicle_from_spec
-from auvmodel.parsers import registry
 
 
 @dataclass(frozen=True)
@@ -30,6 +30,11 @@ class ValidateOptions:
     format: str | None = None
     min_fit: float | None = None            # [%]
     per_source: bool = False
+    topics: tuple[str, ...] | None = None   # ROLE=NAME for bag and telemetry-log readers
+    time_offset: float = 0.0                # [s] the motion channels' lag behind τ
+    segments: str | None = None             # "auto": steady thrust steps only
+    commands: CommandOptions = CommandOptions()
+    plot: str | None = None                 # PNG file or folder of the overlay plots
 
 
 def _block(v: Validation) -> dict:
@@ -56,17 +61,28 @@ def _source_specs(spec: dict) -> dict[str, dict]:
 def validate(spec: dict, paths: list[str], opts: ValidateOptions = ValidateOptions()) -> dict:
     """The validation report (a plain mapping): per log the fits, the gate's verdict and,
     with ``per_source``, the same per damping source."""
-    series = read_series(paths, opts.format, opts.rate, opts.start, opts.stop)
+    series = read_series(paths, opts.format, opts.rate, opts.start, opts.stop,
+                         opts.topics, thrusters_from_spec(spec), opts.commands,
+                         opts.time_offset, opts.segments)
     v = vehicle_from_spec(spec)
     runs = [validate_series(v, s, opts.horizon, opts.window) for s in series]
+    plots = []
+    if opts.plot:
+        from auvmodel.pipeline.experiments.validation_plot import plot_paths, plot_validation
+        for s, r, target in zip(series, runs, plot_paths(opts.plot, paths)):
+            plot_validation(s, r, target)
+            plots.append(str(target))
     fits = [r.min_fit for r in runs if r.min_fit is not None]
     worst = min(fits) if fits else None
     report = {"auvmodel_validation": 1, "vehicle": spec.get("vehicle"),
               "fit": "100 (1 - |y - yhat| / |y - mean(y)|) per DOF (MATLAB compare)",
-              "inputs": [InputFile.of(p, registry.detect(p, FAMILY).name
-                                      if opts.format is None else opts.format).record()
-                         for p in paths],
-              "runs": [_block(r) for r in runs], "min_fit_percent": worst}
+              "inputs": [i.record() for i in log_inputs(paths, opts.format)],
+              "runs": [_block(r) for r in runs], "min_fit_percent": worst,
+              "time_offset": opts.time_offset, "segments": segment_spans(series),
+              "tau": ["from the thruster commands through the spec's actuators block"
+                      if s.tau_from == "commands" else "as logged" for s in series]}
+    if plots:
+        report["plots"] = plots
     if opts.per_source:
         report["sources"] = {}
         for name, s in _source_specs(spec).items():
@@ -77,6 +93,10 @@ def validate(spec: dict, paths: list[str], opts: ValidateOptions = ValidateOptio
                                                   if f.fit is not None}} for r in rs],
                 "min_fit_percent": min((r.min_fit for r in rs if r.min_fit is not None),
                                        default=None)}
+        ranked = [(v["min_fit_percent"], n) for n, v in report["sources"].items()
+                  if v["min_fit_percent"] is not None]
+        # the source whose worst DOF fits best predicts the vehicle best
+        report["best_source"] = max(ranked)[1] if ranked else None
     if opts.min_fit is not None:
         failed = [(r.path, d, f.fit) for r in runs for d, f in r.dofs.items()
                   if f.fit is not None and f.fit < opts.min_fit]
@@ -96,7 +116,11 @@ def validation_text(report: dict) -> str:
             lines.append(f"  {dof:6s} " + (f"fit {f:6.2f} %  NRMSE {d['nrmse']:.4f}"
                                            if f is not None else d.get("note", "")))
     for name, s in (report.get("sources") or {}).items():
-        lines.append(f"source {name}: min fit {s['min_fit_percent']}")
+        f = s["min_fit_percent"]
+        lines.append(f"source {name}: min fit " + ("-" if f is None else f"{f:.2f} %")
+                     + (" (predicts best)" if name == report.get("best_source") else ""))
+    for p in report.get("plots") or ():
+        lines.append(f"plot: {p}")
     gate = report.get("gate")
     if gate:
         lines.append(f"gate fit >= {gate['min_fit_percent']:g} %: "

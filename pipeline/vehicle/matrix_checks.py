@@ -2,7 +2,7 @@
 the diagonal simplification — and the transformations the added-mass path needs.
 
 Symmetry per pair: |a_ij − a_ji| / √|a_ii·a_jj|, which is consistent in units for the mixed
-(translation–rotation) entries; ideal-fluid added mass is symmetric, so a large value means
+(translation–rotation) entries (against ‖M‖_F where a diagonal entry is negligible); ideal-fluid added mass is symmetric, so a large value means
 a numerical or transcription problem (seed 000 eq. 13, MCC: pair 5–6 about 18 %).
 Positive definiteness from the eigenvalues of the symmetric part ½(M + Mᵀ) (seed 000 eq. 13:
 smallest −1.128 — not positive definite; gz-sim crashes on such a matrix).
@@ -37,11 +37,41 @@ class DefinitenessCheck:
     positive_definite: bool
 
 
-def symmetry(m, threshold: float = 0.01) -> SymmetryCheck:
+#: A diagonal entry below this fraction of the largest of its kind (translation or
+#: rotation) is negligible: a body of revolution's roll added mass is zero in theory and a
+#: discretisation residue in a panel solution.
+NEGLIGIBLE_DIAGONAL = 1e-3
+
+
+def negligible_diagonal(m) -> np.ndarray:
+    """Per DOF: is |a_kk| negligible against the largest diagonal entry of its kind?"""
+    d = np.abs(np.diag(np.asarray(m, float)))
+    out = np.zeros(len(d), bool)
+    for block in (slice(0, 3), slice(3, len(d))):
+        top = float(np.max(d[block])) if d[block].size else 0.0
+        out[block] = d[block] <= NEGLIGIBLE_DIAGONAL * top if top > 0 else True
+    return out
+
+
+def pair_scale(m) -> tuple[np.ndarray, np.ndarray]:
+    """The divisor of each pair's relative measure, and where it is the matrix norm.
+
+    √|a_ii·a_jj| (consistent in units for the mixed entries), except where a_ii or a_jj is
+    negligible (:func:`negligible_diagonal`): dividing by it would turn a residue into a
+    large percentage, so those pairs are measured against ‖M‖_F and flagged as such."""
     m = np.asarray(m, float)
     d = np.sqrt(np.abs(np.outer(np.diag(m), np.diag(m))))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        rel = np.where(d > 0, np.abs(m - m.T) / d, np.where(m == m.T, 0.0, np.inf))
+    small = negligible_diagonal(m)
+    by_norm = small[:, None] | small[None, :]
+    norm = float(np.linalg.norm(m)) or 1.0
+    return np.where(by_norm, norm, np.where(d > 0, d, norm)), by_norm
+
+
+def symmetry(m, threshold: float = 0.01) -> SymmetryCheck:
+    """|a_ij − a_ji| over :func:`pair_scale` per pair; the worst pair i < j."""
+    m = np.asarray(m, float)
+    scale, _ = pair_scale(m)
+    rel = np.abs(m - m.T) / scale
     upper = np.triu(rel, 1)
     search = np.where(np.triu(np.ones_like(rel, bool), 1), upper, -1.0)   # pairs i < j only
     i, j = np.unravel_index(int(np.argmax(search)), upper.shape)
@@ -65,33 +95,57 @@ def symmetrize(m) -> tuple[np.ndarray, float]:
 
 
 def diagonal_simplification(m) -> tuple[np.ndarray, dict]:
-    """diag(M) and the size of what it drops (seed 002 eq. 12 from eq. 11)."""
+    """diag(M) and the size of what it drops (seed 002 eq. 12 from eq. 11).
+
+    Each dropped entry is measured against :func:`pair_scale`: √|a_ii·a_jj|, or the matrix
+    norm ‖M‖_F where one of those diagonal entries is negligible (a body of revolution has
+    no roll added mass); the result says which measure the largest one used."""
     m = np.asarray(m, float)
     off = m - np.diag(np.diag(m))
-    d = np.sqrt(np.abs(np.outer(np.diag(m), np.diag(m))))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        rel = np.where(d > 0, np.abs(off) / d, 0.0)
+    norm = float(np.linalg.norm(m)) or 1.0
+    scale, by_norm = pair_scale(m)
+    rel = np.abs(off) / scale
     i, j = np.unravel_index(int(np.argmax(rel)), rel.shape)
     return np.diag(np.diag(m)), {
         "largest_dropped_relative": float(rel[i, j]), "largest_dropped_pair": [int(i) + 1,
                                                                                int(j) + 1],
-        "dropped_norm_relative": float(np.linalg.norm(off) / np.linalg.norm(m))}
+        "largest_dropped_measure": ("|a_ij| / ||M||_F (a diagonal entry of the pair is "
+                                    "negligible)"
+                                    if by_norm[i, j] else "|a_ij| / sqrt(|a_ii a_jj|)"),
+        "largest_dropped_absolute": float(abs(off[i, j])),
+        "dropped_norm_relative": float(np.linalg.norm(off) / norm)}
 
 
 def compare(a, b, names: tuple[str, str] = ("a", "b")) -> dict:
-    """Entry-by-entry comparison of two matrices (seed 000 Table 5: WAMIT vs MCC)."""
+    """Entry-by-entry comparison of two matrices (seed 000 Table 5: WAMIT vs MCC).
+
+    ``diagonal_percent`` is (b − a)/|a| per DOF where both entries count; where one is zero
+    or negligible (:func:`negligible_diagonal`: a model that neglects a term, a sphere's
+    roll) a percentage says nothing
+    (−100 %, or infinite), so that DOF gets ``null`` there and its absolute difference in
+    ``diagonal_zero_entries``."""
     a, b = np.asarray(a, float), np.asarray(b, float)
     diff = b - a
+    za, zb = negligible_diagonal(a), negligible_diagonal(b)
     with np.errstate(divide="ignore", invalid="ignore"):
-        pct = np.where(a != 0, 100.0 * diff / np.abs(a), np.where(diff == 0, 0.0, np.inf))
-    diag_pct = np.diag(pct)
+        diag_pct = np.where(za | zb, np.nan, 100.0 * np.diag(diff) / np.abs(np.diag(a)))
+    zero_entries = {
+        DOFS[k]: {"absolute_difference": float(np.diag(diff)[k]),
+                  "zero_in": [n for n, z in zip(names, (za[k], zb[k])) if z]}
+        for k in range(6) if za[k] or zb[k]}
+    pct = {d: (None if np.isnan(p) else float(p)) for d, p in zip(DOFS, diag_pct)}
+    finite = [k for k in range(6) if not np.isnan(diag_pct[k])]
+    k = max(finite, key=lambda i: abs(diag_pct[i])) if finite else None
     zero_a, zero_b = a == 0, b == 0
-    k = int(np.argmax(np.abs(diag_pct)))
-    return {"reference": names[0], "other": names[1], "difference": diff.tolist(),
-            "diagonal_percent": dict(zip(DOFS, map(float, diag_pct))),
-            "max_diagonal_deviation": {"dof": DOFS[k], "percent": float(diag_pct[k])},
-            "max_abs_difference": float(np.max(np.abs(diff))),
-            "zero_pattern_differs": bool(np.any(zero_a != zero_b))}
+    out = {"reference": names[0], "other": names[1], "difference": diff.tolist(),
+           "diagonal_percent": pct,
+           "max_diagonal_deviation": (None if k is None else
+                                      {"dof": DOFS[k], "percent": float(diag_pct[k])}),
+           "max_abs_difference": float(np.max(np.abs(diff))),
+           "zero_pattern_differs": bool(np.any(zero_a != zero_b))}
+    if zero_entries:
+        out["diagonal_zero_entries"] = zero_entries
+    return out
 
 
 def to_fossen(m, axes: str = "x-forward") -> np.ndarray:

@@ -1,4 +1,4 @@
-"""Vectorised panel geometry for capytaine 3 (areas, centres, normals, radii, cleaning).
+"""Vectorised panel geometry for capytaine 3 (areas, centres, normals, radii, cleaning, join).
 
 capytaine 3 computes these per panel in Python loops (about 0.1 ms a panel), and a
 symmetric mesh computes them again for each of its parts and for the merged mesh: at a few
@@ -76,6 +76,35 @@ def _areas_of_lists(vertices, faces):
     return out
 
 
+def joined_without_cleaning(original):
+    """capytaine's ``Mesh.join_meshes`` without the cleaning pass over the joined mesh.
+
+    A symmetric mesh's ``merged()`` joins its parts (wedges, halves), and the join cleans the
+    result (merging the vertices the parts share): half a second at 3,000 panels, more than
+    the symmetric solve.  Each face is computed from its own corners, so the shared vertices
+    need no merging; the faces keep their order (the block structure of the matrices relies
+    on it).  Only plain meshes are joined this way; any other call keeps capytaine's join."""
+    from capytaine.meshes.meshes import Mesh
+
+    def join(*meshes, return_masks=False, name=None, **kwargs):
+        if (return_masks or kwargs or not meshes
+                or not all(type(m) is Mesh for m in meshes)
+                or len({m.quadrature_method for m in meshes}) != 1
+                or len({frozenset(m.faces_metadata) for m in meshes}) != 1):
+            return original(*meshes, return_masks=return_masks, name=name, **kwargs)
+        offsets = np.cumsum([0] + [len(m.vertices) for m in meshes[:-1]])
+        faces = np.concatenate([np.asarray(m.faces, dtype=np.int64) + o
+                                for m, o in zip(meshes, offsets)])
+        metadata = {k: np.concatenate([m.faces_metadata[k] for m in meshes], axis=0)
+                    for k in meshes[0].faces_metadata}
+        if name is None and all(m.name is not None for m in meshes):
+            name = "+".join(m.name for m in meshes)
+        return Mesh(vertices=np.concatenate([m.vertices for m in meshes]), faces=faces,
+                    faces_metadata=metadata, quadrature_method=meshes[0].quadrature_method,
+                    name=name, auto_clean=False, auto_check=False)
+    return join
+
+
 @contextlib.contextmanager
 def fast_geometry():
     """Patch capytaine's per-panel geometry with the vectorised forms, then restore it."""
@@ -85,6 +114,7 @@ def fast_geometry():
              (meshes, "compute_faces_normals"): faces_normals,
              (meshes, "compute_faces_radii"): faces_radii,
              (clean, "remove_small_faces"): remove_small_faces}
+    saved[(meshes.Mesh, "join_meshes")] = joined_without_cleaning(meshes.Mesh.join_meshes)
     originals = {key: getattr(*key) for key in saved}
     try:
         for (module, name), fn in saved.items():

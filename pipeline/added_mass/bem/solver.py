@@ -11,14 +11,16 @@ given, in the mesh's axes.
 """
 from __future__ import annotations
 
+import contextlib
 import os
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from auvmodel.parsers.errors import AuvModelError
-
-from auvmodel.pipeline.added_mass.mesh_checks import MeshError, SolverMesh, check, mirror_planes, rotation_order
+from auvmodel.pipeline.added_mass.mesh_checks import (MeshError, SolverMesh, check,
+                                                      mirror_planes, rotation_order)
+from auvmodel.pipeline.core.progress import Reporter, Task
 
 CAPYTAINE_DOFS = ("Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw")
 # new = P·old: the cyclic permutation taking the hull's x axis onto z (a rotation, det +1)
@@ -48,13 +50,22 @@ def _capytaine():
     return cpt
 
 
-def _solve(cpt, mesh, rotation_center, rho) -> np.ndarray:
+@contextlib.contextmanager
+def solving():
+    """Everything a solve runs under: vectorised panel geometry, the FFT block-circulant
+    product, and BLAS on one thread (the rule and its measurements: :mod:`.threads`)."""
     from auvmodel.pipeline.added_mass.bem.geometry import fast_geometry
-    with fast_geometry():
-        return _solve_problems(cpt, mesh, rotation_center, rho)
+    from auvmodel.pipeline.added_mass.bem.threads import fast_circulant_product, solve_threads
+    with fast_geometry(), fast_circulant_product(), solve_threads():
+        yield
 
 
-def _solve_problems(cpt, mesh, rotation_center, rho) -> np.ndarray:
+def _solve(cpt, mesh, rotation_center, rho, tracker=None) -> np.ndarray:
+    with solving():
+        return _solve_problems(cpt, mesh, rotation_center, rho, tracker)
+
+
+def _solve_problems(cpt, mesh, rotation_center, rho, tracker=None) -> np.ndarray:
     body = cpt.FloatingBody(mesh=mesh, dofs=cpt.rigid_body_dofs(
         rotation_center=tuple(map(float, rotation_center))))
     gf = cpt.Delhommeau(tabulation_nr=0, tabulation_nz=0, tabulation_cache_dir=None)
@@ -62,10 +73,21 @@ def _solve_problems(cpt, mesh, rotation_center, rho) -> np.ndarray:
     problems = [cpt.RadiationProblem(body=body, free_surface=np.inf, water_depth=np.inf,
                                      radiating_dof=d, rho=rho) for d in CAPYTAINE_DOFS]
     a = np.full((6, 6), np.nan)
-    for r in solver.solve_all(problems, progress_bar=False):
+    # one problem at a time, to tell the progress (the matrices are built with the first
+    # and reused by the solver for the others); ``solve``, not ``solve_all`` per problem,
+    # whose memory monitor costs a tenth of a second a call
+    for problem in problems:
+        try:
+            r = solver.solve(problem, keep_details=False)
+        except Exception as exc:                    # capytaine's own errors, as solve_all
+            raise AuvModelError(f"a BEM problem failed ({problem.radiating_dof}: {exc})",
+                                hint="check the mesh for degenerate or overlapping panels"
+                                ) from None
         j = CAPYTAINE_DOFS.index(r.radiating_dof)
         for i, d in enumerate(CAPYTAINE_DOFS):
             a[i, j] = r.added_mass[d]
+        if tracker is not None:
+            tracker.advance(note=problem.radiating_dof.lower())
     if np.isnan(a).any():
         raise AuvModelError("a BEM problem failed (capytaine returned NaN)",
                             hint="check the mesh for degenerate or overlapping panels")
@@ -83,12 +105,22 @@ def _half(mesh: SolverMesh, axis: int) -> SolverMesh:
 
 
 def solve(mesh: SolverMesh, rho: float, rotation_center=(0.0, 0.0, 0.0),
-          symmetry: str = "detect", declared_planes: tuple[str, ...] = ()) -> BemResult:
+          symmetry: str = "detect", declared_planes: tuple[str, ...] = (),
+          progress: Reporter | None = None, label: str = "BEM solve") -> BemResult:
     """The 6×6 added mass of the mesh in an unbounded fluid, about ``rotation_center``.
 
     ``symmetry``: ``detect`` (mirror planes, then rotation about an x-parallel axis),
     ``none``, or ``declared`` (use ``declared_planes`` of a half/quarter mesh).
+    ``progress`` is told each of the six radiation problems as it is solved, under
+    ``label`` (see :mod:`auvmodel.pipeline.core.progress`).
     """
+    tracker = Task(progress, f"{label}: {len(mesh.faces)} panels", total=len(CAPYTAINE_DOFS))
+    result = _solve_any(mesh, rho, rotation_center, symmetry, declared_planes, tracker)
+    tracker.finish(f"solved, symmetry {result.symmetry}")
+    return result
+
+
+def _solve_any(mesh, rho, rotation_center, symmetry, declared_planes, tracker) -> BemResult:
     if rho is None or rho <= 0:
         raise AuvModelError("the fluid density is needed for the added mass",
                             hint="give --rho (kg/m^3)")
@@ -99,13 +131,13 @@ def solve(mesh: SolverMesh, rho: float, rotation_center=(0.0, 0.0, 0.0),
         built = plain_mesh(cpt, mesh)
         for plane in declared_planes:
             built = cpt.ReflectionSymmetricMesh(built, plane=plane)
-        a = _solve(cpt, built, center, rho)
+        a = _solve(cpt, built, center, rho, tracker)
         n = len(mesh.faces) * 2 ** len(declared_planes)
         return BemResult(a, center, rho, n, "+".join(declared_planes), tuple(warnings))
     if symmetry == "detect":
         rot = rotation_order(mesh)           # the bigger saving (1/n), so looked for first
         if rot is not None:
-            return _solve_rotation(cpt, mesh, rot, center, rho, warnings)
+            return _solve_rotation(cpt, mesh, rot, center, rho, warnings, tracker)
     planes = mirror_planes(mesh) if symmetry == "detect" else ()
     if planes:
         part = mesh
@@ -114,13 +146,13 @@ def solve(mesh: SolverMesh, rho: float, rotation_center=(0.0, 0.0, 0.0),
         built = plain_mesh(cpt, part)
         for plane in reversed(planes):
             built = cpt.ReflectionSymmetricMesh(built, plane=plane)
-        a = _solve(cpt, built, center, rho)
+        a = _solve(cpt, built, center, rho, tracker)
         return BemResult(a, center, rho, len(mesh.faces), "+".join(planes), tuple(warnings))
-    a = _solve(cpt, plain_mesh(cpt, mesh), center, rho)
+    a = _solve(cpt, plain_mesh(cpt, mesh), center, rho, tracker)
     return BemResult(a, center, rho, len(mesh.faces), "none", tuple(warnings))
 
 
-def _solve_rotation(cpt, mesh: SolverMesh, rot, center, rho, warnings) -> BemResult:
+def _solve_rotation(cpt, mesh: SolverMesh, rot, center, rho, warnings, tracker) -> BemResult:
     order, axis_point = rot
     # translate the axis onto the x axis, turn x onto z (cyclic, proper rotation)
     v = (mesh.vertices - axis_point) @ CYCLIC.T
@@ -137,7 +169,7 @@ def _solve_rotation(cpt, mesh: SolverMesh, rot, center, rho, warnings) -> BemRes
                      auto_clean=False, auto_check=False)
     built = cpt.RotationSymmetricMesh(wedge, order)
     c_new = CYCLIC @ (center - axis_point)
-    a_new = _solve(cpt, built, c_new, rho)
+    a_new = _solve(cpt, built, c_new, rho, tracker)
     p6 = np.zeros((6, 6))
     p6[:3, :3] = p6[3:, 3:] = CYCLIC
     a = p6.T @ a_new @ p6                                  # back to the mesh's axes

@@ -26,6 +26,7 @@ import numpy as np
 from auvmodel.parsers.errors import AuvModelError
 
 from auvmodel.pipeline.added_mass.bem import solver as bem
+from auvmodel.pipeline.core.progress import Reporter, Task
 from auvmodel.pipeline.added_mass.mesh_checks import SolverMesh, check
 
 DIAGONAL = ("A11", "A22", "A33", "A44", "A55", "A66")
@@ -209,16 +210,22 @@ class _Solver:
         return a, b
 
 
-def _near_surface(gs: _Solver, mesh, rho, depth, center, omegas, reference, warnings):
-    from auvmodel.pipeline.added_mass.bem.geometry import fast_geometry
+def _near_surface(gs: _Solver, mesh, rho, depth, center, omegas, reference, warnings,
+                  tracker=None):
     t0 = time.perf_counter()
     moved = _submerged(mesh, depth)
     c = np.array(center, float)
     c_moved = c - np.array([0.0, 0.0, depth])
-    with fast_geometry():
-        a0, _ = gs.solve(moved, c_moved, rho, 0.0)
-        a_inf, _ = gs.solve(moved, c_moved, rho, np.inf)
-        pairs = [gs.solve(moved, c_moved, rho, w) for w in omegas]
+    def solved(omega):
+        pair = gs.solve(moved, c_moved, rho, omega)
+        if tracker is not None:
+            tracker.advance(note=f"depth {depth:g} m, omega {omega:g} rad/s")
+        return pair
+
+    with bem.solving():
+        a0, _ = solved(0.0)
+        a_inf, _ = solved(np.inf)
+        pairs = [solved(w) for w in omegas]
     return NearSurfaceResult(
         depth=float(depth), rho=float(rho), rotation_center=c, panels=len(mesh.faces),
         a0=a0, a_inf=a_inf, unbounded=reference.added_mass,
@@ -229,14 +236,15 @@ def _near_surface(gs: _Solver, mesh, rho, depth, center, omegas, reference, warn
         length_scale=max(mesh.length, 1e-12))
 
 
-def _prepare(mesh, rho, depths, rotation_center, unbounded_symmetry):
+def _prepare(mesh, rho, depths, rotation_center, unbounded_symmetry, progress=None):
     if rho is None or rho <= 0:
         raise AuvModelError("the fluid density is needed for the added mass",
                             hint="give --rho (kg/m^3)")
     for d in depths:
         _submerged(mesh, d)                  # refuse before any (slow) solve
     warnings = check(mesh)
-    reference = bem.solve(mesh, rho, rotation_center, symmetry=unbounded_symmetry)
+    reference = bem.solve(mesh, rho, rotation_center, symmetry=unbounded_symmetry,
+                          progress=progress, label="unbounded reference")
     return warnings, reference
 
 
@@ -251,7 +259,8 @@ def _omegas(omegas) -> tuple[float, ...]:
 
 def solve_near_surface(mesh: SolverMesh, rho: float, depth: float,
                        rotation_center=(0.0, 0.0, 0.0), omegas=(), cache_dir=None,
-                       unbounded_symmetry: str = "none") -> NearSurfaceResult:
+                       unbounded_symmetry: str = "none",
+                       progress: Reporter | None = None) -> NearSurfaceResult:
     """A(0), A(∞), A(ω), B(ω) of ``mesh`` with its origin ``depth`` below the free surface.
 
     ``cache_dir``: folder of the Green-function tabulation (default: capytaine's, which
@@ -259,15 +268,20 @@ def solve_near_surface(mesh: SolverMesh, rho: float, depth: float,
     the free-surface solves: the mesh error cancels in the ratios) or ``detect``.
     """
     omegas = _omegas(omegas)
-    warnings, reference = _prepare(mesh, rho, (depth,), rotation_center, unbounded_symmetry)
+    warnings, reference = _prepare(mesh, rho, (depth,), rotation_center, unbounded_symmetry,
+                                   progress)
     cpt = bem._capytaine()
     gs = _Solver(cpt, cache_dir)
-    return _near_surface(gs, mesh, rho, depth, rotation_center, omegas, reference, warnings)
+    with Task(progress, f"free-surface solves at depth {depth:g} m",
+              total=2 + len(omegas)) as tracker:
+        return _near_surface(gs, mesh, rho, depth, rotation_center, omegas, reference,
+                             warnings, tracker)
 
 
 def depth_study(mesh: SolverMesh, rho: float, depths, tolerance: float = 0.01,
                 rotation_center=(0.0, 0.0, 0.0), cache_dir=None,
-                unbounded_symmetry: str = "none") -> DepthStudy:
+                unbounded_symmetry: str = "none",
+                progress: Reporter | None = None) -> DepthStudy:
     """The diagonals of A(0) and A(∞) against submergence, and the depth of convergence.
 
     ``converged_depth``: the smallest studied depth at and beyond which (among the depths
@@ -280,11 +294,13 @@ def depth_study(mesh: SolverMesh, rho: float, depths, tolerance: float = 0.01,
                             hint="give --depth-study D1 D2 ... in metres")
     if not tolerance > 0:
         raise AuvModelError(f"the tolerance must be positive (got {tolerance})")
-    warnings, reference = _prepare(mesh, rho, depths, rotation_center, unbounded_symmetry)
+    warnings, reference = _prepare(mesh, rho, depths, rotation_center, unbounded_symmetry,
+                                   progress)
     cpt = bem._capytaine()
     gs = _Solver(cpt, cache_dir)
-    results = tuple(_near_surface(gs, mesh, rho, d, rotation_center, (), reference, warnings)
-                    for d in depths)
+    with Task(progress, f"depth study: {len(depths)} depths", total=2 * len(depths)) as tracker:
+        results = tuple(_near_surface(gs, mesh, rho, d, rotation_center, (), reference,
+                                      warnings, tracker) for d in depths)
     converged = None
     for r in reversed(results):
         if not _within(r, tolerance):
