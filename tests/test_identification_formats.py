@@ -55,6 +55,7 @@ def identified(folder, path, name):
         src = damping[dof]["sources"]["trajectory"]
         ident = src["identification"]
         out[dof] = {t: ident[t]["value"] for t in TRUE}
+        out[dof]["ci95"] = {t: ident[t]["ci95"] for t in TRUE}
         out[dof]["inputs"] = src["inputs"]
     return out
 
@@ -86,6 +87,17 @@ def test_each_format_recovers_the_known_model(results, name):
         for term, truth in TRUE.items():
             value = results[name][dof][term]
             assert value == pytest.approx(truth[j], rel=TOLERANCE[term]), (name, dof, term)
+
+
+@pytest.mark.parametrize("name", ["csv", *FORMATS])
+def test_each_format_holds_the_truth_inside_its_95_percent_intervals(results, name):
+    """18 intervals of one 60-s run: at 95 % about one may miss by chance, so at most two
+    may (the coverage over independent runs is in test_experiments_identification)."""
+    outside = [(dof, term, truth[j], results[name][dof]["ci95"][term])
+               for j, dof in enumerate(DOFS) for term, truth in TRUE.items()
+               if not (results[name][dof]["ci95"][term][0] <= truth[j]
+                       <= results[name][dof]["ci95"][term][1])]
+    assert len(outside) <= 2, (name, outside)
 
 
 @pytest.mark.parametrize("name", FORMATS)
