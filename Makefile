@@ -60,7 +60,7 @@ fuzz: $(STAMP)
 # Every benchmark at the machine's default thread settings, each target checked in the run;
 # all of them run, and the target fails (exit 1) after printing MISSED when any was missed.
 # The parse runs in both environments (pandas 3 and pandas 2), the BEM solves in .venv-bem.
-# About 4 minutes on an idle 2-core machine.
+# About 3 minutes on an idle 2-core machine (171 s measured).
 BENCHES := "$(PY) benchmarks/bench_parse.py" "$(BEMPY) benchmarks/bench_parse.py" \
 	"$(PY) benchmarks/bench_startup.py" "$(PY) benchmarks/bench_wamit.py" \
 	"$(PY) benchmarks/bench_batch.py" "$(PY) benchmarks/bench_uncertainty.py" \
