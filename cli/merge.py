@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import click
 
-from .common import DOF_CHOICE, command_line, parse_weights, write_output
+from .common import DOF_CHOICE, command_line, parse_weights
 
 
 @click.command("merge")

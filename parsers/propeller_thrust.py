@@ -33,27 +33,15 @@ import numpy as np
 
 from . import experiments as ex
 from .errors import ParseError
-from .records import frozen_array
-from .thrust import thrust_rows
+from .thrust import MeasuredCurve, thrust_rows
 from .registry import register_format
 
 _COLUMN = re.compile(r"(?i)^(?:thrust[\s_]*)?(forward|fwd|\+|reverse|rev|-|\u2212)$")
 _FORWARD = {"forward", "fwd", "+"}
 
 
-@dataclass(frozen=True, eq=False)
-class PropellerCurve:
-    """Measured points of one direction: commands (increasing, ≥ 0) [command units], thrust
-    magnitudes [N] and the file line of each point."""
-    direction: int                  # +1 forward, -1 reverse
-    column: str
-    commands: np.ndarray
-    thrust: np.ndarray
-    lines: np.ndarray
-
-    def __post_init__(self):
-        for name, dtype in (("commands", float), ("thrust", float), ("lines", np.int64)):
-            object.__setattr__(self, name, frozen_array(getattr(self, name), dtype))
+# one propeller's curve per direction: the bollard table's record, without a DOF
+PropellerCurve = MeasuredCurve
 
 
 @dataclass(frozen=True, eq=False)

@@ -43,13 +43,13 @@ DEDUCTION_KEYS = ("thrust_deduction", "thrust_deduction_factor")
 
 
 @dataclass(frozen=True, eq=False)
-class ThrustCurve:
-    """The measured bollard thrust of one DOF and direction.
+class MeasuredCurve:
+    """Measured thrust of one direction (+1 forward, -1 reverse) from one table column.
 
-    commands: strictly increasing thruster commands [as written]; thrust: magnitudes [N] or
-    [N·m]; lines: the file line of each point.
+    commands: increasing thruster commands [as written]; thrust: magnitudes [N] or [N·m];
+    lines: the file line of each point.  One propeller's curve (``propeller-thrust``) is
+    this record; a vehicle's per-DOF curve (``thrust-table``) adds its DOF.
     """
-    dof: str
     direction: int
     column: str
     commands: np.ndarray
@@ -63,6 +63,12 @@ class ThrustCurve:
     @property
     def command_range(self) -> tuple[float, float]:
         return float(self.commands[0]), float(self.commands[-1])
+
+
+@dataclass(frozen=True, eq=False)
+class ThrustCurve(MeasuredCurve):
+    """The measured bollard thrust of one DOF and direction."""
+    dof: str = field(kw_only=True)
 
 
 @dataclass(frozen=True, eq=False)
@@ -191,8 +197,8 @@ def read_thrust_table(path: str | Path, thrust_deduction: float | None = None) -
             raise ParseError(f"column '{headers[j]}' has {int(ok.sum())} measured point(s); "
                              "at least 2 are needed", path, hl, text=lines[h],
                              hint="measure more commands or delete the column")
-        curves.append(ThrustCurve(d, sign, headers[j], cmd_arr[ok], val_arr[ok, k],
-                                  line_arr[ok]))
+        curves.append(ThrustCurve(sign, headers[j], cmd_arr[ok], val_arr[ok, k],
+                                  line_arr[ok], dof=d))
     t = _deduction(meta, t_line, thrust_deduction, path)
     return ThrustTable(path, "thrust-table", headers[0], tuple(curves), hl, t,
                        t_line if t is not None and thrust_deduction is None else None, meta)

@@ -601,7 +601,6 @@ def test_model_json_with_a_4000_digit_integer_is_refused(tmp_path):
 
 def test_spec_with_text_in_a_sources_half_difference_is_refused(tmp_path):
     """merge's summary once converted it with float() unchecked."""
-    from auvmodel.pipeline.core import spec as specs
     src = tmp_path / "s.yaml"
     sweep = tmp_path / "t.csv"
     sweep.write_text("speed (m/s),surge (N)\n0.1,0.27\n0.2,1.06\n0.3,2.4\n0.4,4.2\n")

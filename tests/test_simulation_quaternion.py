@@ -12,7 +12,6 @@ from click.testing import CliRunner
 from scipy.integrate import solve_ivp
 
 from auvmodel.cli.main import cli
-from auvmodel.pipeline.core import spec as specs
 from auvmodel.pipeline.simulation.simulate import AttitudeWarning, simulate
 from auvmodel.pipeline.vehicle.kinematics import (euler_from_quaternion, euler_from_rotation,
                                                   quaternion_from_euler, quaternion_rotation,

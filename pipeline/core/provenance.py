@@ -21,6 +21,19 @@ def file_sha256(path: str) -> str:
     return digest.hexdigest()
 
 
+def folder_sha256(path: str) -> str:
+    """The content hash of a folder input (a ROS 2 bag folder): every regular file below
+    it, in sorted order, by its relative name and its bytes."""
+    from pathlib import Path
+    root = Path(path)
+    digest = hashlib.sha256()
+    for f in sorted(root.rglob("*")):
+        if f.is_file():
+            digest.update(f.relative_to(root).as_posix().encode() + b"\0")
+            digest.update(bytes.fromhex(file_sha256(str(f))))
+    return digest.hexdigest()
+
+
 def display_path(path: str) -> str:
     """A path as the spec records it: relative to the working folder when below it."""
     rel = os.path.relpath(path)

@@ -15,15 +15,13 @@ reported and warned about, and never written as a number.
 """
 from __future__ import annotations
 
-import hashlib
 import os
 from dataclasses import dataclass, replace
-from pathlib import Path
 
 from auvmodel.parsers import registry
 from auvmodel.parsers.errors import FitError
 
-from auvmodel.pipeline.core.provenance import InputFile
+from auvmodel.pipeline.core.provenance import InputFile, folder_sha256
 from auvmodel.pipeline.experiments.identification import (TERMS, Z95, Coefficient,
                                                           Identification, IdentifyOptions,
                                                           identify)
@@ -70,11 +68,7 @@ def log_inputs(paths: list[str], fmt: str | None = None) -> list[InputFile]:
         if not os.path.isdir(p):
             out.append(InputFile.of(p, log_format(p, fmt)))
             continue
-        h = hashlib.sha256()
-        for f in sorted(Path(p).rglob("*")):
-            if f.is_file():
-                h.update(f.relative_to(p).as_posix().encode() + b"\0" + f.read_bytes())
-        out.append(InputFile(str(p), h.hexdigest(), log_format(p, fmt)))
+        out.append(InputFile(str(p), folder_sha256(p), log_format(p, fmt)))
     return out
 
 
