@@ -32,13 +32,13 @@ def _header_lines(path: str) -> tuple[int, str | None]:
 def read_fast(path: str, column1: str, n_dof: int | None, require) -> HydroCoefficients | None:
     import pandas as pd
 
-    from .table import _FLOAT_PRECISION, _float_precision
+    # pandas' default float converter, as in the table reader (see ``table._fast_path``):
+    # WAMIT prints 7 significant digits, which it converts exactly under pandas 2 and 3
     skip, header = _header_lines(path)
-    precision = _float_precision() if _FLOAT_PRECISION == "unset" else _FLOAT_PRECISION
     try:
         frame = pd.read_csv(path, sep=r"\s+", header=None, skiprows=skip, names=range(5),
                             dtype=np.float64, engine="c", skip_blank_lines=False,
-                            index_col=False, float_precision=precision)
+                            index_col=False)
     except Exception:           # the line-by-line reader gives the cause and the line
         return None
     data = frame.to_numpy(dtype=np.float64, copy=False)

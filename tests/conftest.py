@@ -14,6 +14,13 @@ BAD = FIXTURES / "bad"
 SHARED = Path(os.environ.get("AUVMODEL_SHARED", ROOT.parent / "shared"))
 CORPUS = SHARED / "corpus"
 
+# How far a number read from a table may sit from the decimal printed in the file.  pandas 3
+# converts correctly rounded (as float()); pandas 2's default converter, which the fast
+# reader keeps for speed, is off in the last bits of 15-17-digit numbers: 9.9e-13 relative
+# at worst on 600,000 random doubles.
+PANDAS_MAJOR = int(__import__("pandas").__version__.split(".")[0])
+PARSE_REL = 0.0 if PANDAS_MAJOR >= 3 else 2e-12
+
 
 def corpus_folder(name: str) -> Path:
     """A folder of ../shared/corpus, or a clean skip saying where it was looked for."""

@@ -21,7 +21,7 @@ from auvmodel.parsers import errors, registry, yamlfile
 from auvmodel.parsers.errors import AuvModelError, FormatDetectionError, ParseError
 from auvmodel.parsers.registry import Format
 
-from conftest import BAD, CISCREA
+from conftest import BAD, CISCREA, PARSE_REL
 
 from format_samples import BINARY, FAMILIES, READ_OPTIONS, RECORD, SAMPLES, binary_sample
 
@@ -260,6 +260,18 @@ def test_sweep_file_runs_remember_their_lines():
 FINITE = st.floats(allow_nan=False, allow_infinity=False, width=64)
 
 
+
+def assert_same_numbers(actual, expected):
+    """Bit for bit (the sign of zero too) where the converter is exact (pandas 3), else
+    within PARSE_REL of each other (pandas 2's converter on the fast path)."""
+    actual, expected = np.asarray(actual), np.asarray(expected)
+    if PARSE_REL == 0.0:
+        assert_array_equal(actual, expected)
+    else:
+        np.testing.assert_allclose(actual, expected, rtol=PARSE_REL, atol=0)
+    assert np.array_equal(np.signbit(actual), np.signbit(expected))
+
+
 @st.composite
 def tables(draw):
     n_cols = draw(st.integers(2, 5))
@@ -305,7 +317,7 @@ def test_written_table_reads_back_and_both_paths_agree(tmp_path_factory, dialect
     assert (fast.format, scans) == (dialect, 0)                # pandas read it
     expected = np.array(rows)
     for j, column in enumerate(fast.columns):
-        assert_array_equal(column.values, expected[:, j])      # bit for bit
+        assert_same_numbers(column.values, expected[:, j])
     assert fast.row_lines.tolist() == list(range(header + 1, header + 1 + len(rows)))
 
     k = header + len(rows) // 2                                # a blank line mid-data
@@ -315,8 +327,7 @@ def test_written_table_reads_back_and_both_paths_agree(tmp_path_factory, dialect
     assert scans == 1                                          # the line-by-line scan did
     assert [c.header for c in slow.columns] == [c.header for c in fast.columns]
     for a, b in zip(slow.columns, fast.columns):
-        assert_array_equal(a.values, b.values)
-        assert np.array_equal(np.signbit(a.values), np.signbit(b.values))
+        assert_same_numbers(b.values, a.values)                # the re-scan is float()
     shifted = [n + (n > k) for n in fast.row_lines.tolist()]
     assert slow.row_lines.tolist() == shifted
     assert slow.x_kind == fast.x_kind
@@ -341,5 +352,5 @@ def test_fast_and_slow_path_agree_on_a_real_fixture(tmp_path):
     slow, n_slow = read_counting_scans(slow_file)
     assert (n_fast, n_slow) == (0, 1)
     for a, b in zip(fast.columns, slow.columns):
-        assert_array_equal(a.values, b.values)
+        assert_same_numbers(a.values, b.values)
     assert slow.line_of_row(398) == 400 and slow.line_of_row(399) == 402

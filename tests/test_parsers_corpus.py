@@ -15,6 +15,8 @@ from auvmodel.parsers import registry
 from auvmodel.parsers.errors import UnitError
 from auvmodel.parsers.records import ReportTable, ResidualHistory, Table
 
+from conftest import PARSE_REL
+
 # file -> the format it must be detected as
 EXPECTED_FORMAT = {
     "cfx_profile_inlet_Re20__pyCFDtoolkit.csv": "cfx-post",
@@ -79,8 +81,10 @@ def test_table_values(corpus_cfd, name):
     assert (t.row_lines[0], t.row_lines[-1]) == (first_line, last_line)
     assert [c.name for c in t.columns] == names
     assert [c.unit_text for c in t.columns] == units
-    assert (t.x.values[0], t.x.values[-1]) == (x0, x1)          # exact: as printed
-    assert (t.columns[1].values[0], t.columns[1].values[-1]) == (y0, y1)
+    # as printed (to PARSE_REL: pandas 2's converter on 17-digit numbers)
+    assert (t.x.values[0], t.x.values[-1]) == pytest.approx((x0, x1), rel=PARSE_REL, abs=0)
+    assert (t.columns[1].values[0], t.columns[1].values[-1]) == pytest.approx(
+        (y0, y1), rel=PARSE_REL, abs=0)
     assert all(np.isfinite(c.values).all() for c in t.columns)
 
 
@@ -91,7 +95,8 @@ def test_fluent_reports_carry_no_units(corpus_cfd):
         t.column("drag").si(t.path, "force")
     t = registry.read(corpus_cfd / "fluent_steady_drag-rfile__jaijypaul.out",
                       units={"drag": "N"})
-    assert t.column("drag").si(t.path, "force")[-1] == 0.01798180883278491
+    assert t.column("drag").si(t.path, "force")[-1] == pytest.approx(0.01798180883278491,
+                                                                     rel=PARSE_REL, abs=0)
 
 
 def test_fluent_transient_flow_time_and_time_step_change(corpus_cfd):
@@ -165,11 +170,11 @@ def test_starccm_zh_locale_reports_plot(corpus_cfd):
     assert all(c.unit_text == "Pa" and c.unit.dimension == "pressure" for c in t.columns[1:])
     inlet = t.column("入口 Monitor")
     assert inlet.header == "入口 Monitor: 入口 Monitor (Pa)"
-    assert t.columns[1].values[0] == -0.21853323744106906
+    assert t.columns[1].values[0] == pytest.approx(-0.21853323744106906, rel=PARSE_REL, abs=0)
     assert t.columns[-1].name == "左后 Monitor: 左后 Monitor"
-    assert (t.columns[-1].values[0], t.columns[-1].values[-1]) == (-378.41624880748566,
-                                                                   -41.263155482880144)
-    assert t.x.values[-1] == 0.0010000000000000002
+    assert (t.columns[-1].values[0], t.columns[-1].values[-1]) == pytest.approx(
+        (-378.41624880748566, -41.263155482880144), rel=PARSE_REL, abs=0)
+    assert t.x.values[-1] == pytest.approx(0.0010000000000000002, rel=PARSE_REL, abs=0)
 
 
 def test_starccm_macro_report_table(corpus_cfd):

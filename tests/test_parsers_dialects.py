@@ -15,7 +15,7 @@ from auvmodel.parsers.errors import ParseError, UnitError
 from auvmodel.parsers.records import ReportTable, Table
 from auvmodel.parsers.table import parse_number, split_unit
 
-from conftest import CISCREA
+from conftest import CISCREA, PARSE_REL
 
 KNOT, LBF = 1852.0 / 3600.0, 0.45359237 * 9.80665
 
@@ -212,7 +212,8 @@ def test_fluent_steady_report_file(tmp_path):
         "fluent-report", "iteration", 3, "drag-rfile")
     drag = t.column("drag")
     assert (drag.unit, drag.unit_source) == (None, "none")          # Fluent writes no units
-    assert drag.values.tolist() == [0.08136941547776438, 0.06836330010201679]
+    assert drag.values.tolist() == pytest.approx([0.08136941547776438, 0.06836330010201679],
+                                                 rel=PARSE_REL, abs=0)
     assert t.row_lines.tolist() == [4, 5]
 
 
