@@ -24,6 +24,7 @@ sys.path.insert(0, os.path.dirname(__file__))
 from _report import exit_code, interleaved, line, ratio  # noqa: E402
 
 RUNS = 9
+HELP_RUNS = 31          # a --help run is 1/15 of a fit: more rounds for a steadier median
 SWEEP = "speed (m/s),surge (N)\n0.1,0.273\n0.2,1.06\n0.3,2.39\n0.4,4.253\n0.5,6.539\n0.6,9.40\n"
 LIBRARIES = "import numpy, scipy.optimize, pandas, yaml, click"
 
@@ -58,11 +59,11 @@ def main() -> int:
             subprocess.run(fit, check=True, stdout=subprocess.DEVNULL,
                            stderr=subprocess.DEVNULL)
         t = interleaved({"libs": _run([sys.executable, "-c", LIBRARIES]),
-                         "fit": fresh_fit,
-                         "click": _run([sys.executable, "-c", "import click"]),
-                         "help": _run(exe + ["--help"])}, RUNS)
-    print(f"start-up of the small commands, {RUNS} interleaved fresh processes each; "
-          f"the libraries: python -c '{LIBRARIES}'")
+                         "fit": fresh_fit}, RUNS)
+        t |= interleaved({"click": _run([sys.executable, "-c", "import click"]),
+                          "help": _run(exe + ["--help"])}, HELP_RUNS)
+    print(f"start-up of the small commands, {RUNS} (--help: {HELP_RUNS}) interleaved fresh "
+          f"processes each; the libraries: python -c '{LIBRARIES}'")
     print(line("python -c 'import libraries'", t["libs"]))
     print(line("auvmodel fit-damping (6 rows)", t["fit"]))
     print(ratio("fit-damping / imports", t["fit"], t["libs"], "<= 1.3x"))

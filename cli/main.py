@@ -6,6 +6,7 @@ loads click alone — no numpy, scipy or pandas.  Exit codes: ``common.EXIT_CODE
 from __future__ import annotations
 
 import importlib
+import os
 import sys
 
 import click
@@ -52,6 +53,19 @@ COMMANDS = {
 }
 
 
+def help_width() -> int:
+    """The width click's help formatter would choose (the terminal's columns, at most 80,
+    less 2, at least 50), found without ``shutil``: click imports it for
+    ``shutil.get_terminal_size`` and with it zlib, bz2 and lzma, a tenth of ``--help``'s
+    time."""
+    try:
+        columns = int(os.environ.get("COLUMNS", "0")) or os.get_terminal_size(
+            sys.__stdout__.fileno()).columns
+    except (AttributeError, ValueError, OSError):      # no terminal, a closed stdout
+        columns = 80
+    return max(min(columns, 80) - 2, 50)
+
+
 class LazyGroup(click.Group):
     def list_commands(self, ctx):
         return list(COMMANDS)
@@ -75,7 +89,8 @@ class LazyGroup(click.Group):
             formatter.write_dl(rows)
 
 
-@click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
+@click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"],
+                                              "terminal_width": help_width()})
 @click.version_option(package_name="auvmodel", prog_name="auvmodel")
 def cli():
     """Control-oriented models of underwater vehicles from CFD, panel-code and pool data.

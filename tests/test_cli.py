@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import hashlib
+import os
 import subprocess
 import sys
 
@@ -42,6 +43,17 @@ def test_top_level_help_imports_no_heavy_module():
             "print('HEAVY', heavy)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert "HEAVY []" in out.stdout
+
+
+@pytest.mark.parametrize("columns, width", [("60", 58), ("200", 78), ("20", 50)])
+def test_help_follows_the_terminal_width_as_click_would(columns, width):
+    # the width is found without shutil (cli.main.help_width): COLUMNS, at most 80, less 2,
+    # at least 50 — click's own rule
+    env = {**os.environ, "COLUMNS": columns}
+    out = subprocess.run([sys.executable, "-m", "auvmodel.cli", "fit-damping", "--help"],
+                         capture_output=True, text=True, env=env, check=True).stdout
+    widest = max(len(line) for line in out.splitlines())
+    assert width - 8 <= widest <= width
 
 
 def test_python_dash_m():
