@@ -7,6 +7,7 @@ from pathlib import Path
 import click
 
 from .common import EXIT_DRIFT, write_output
+from .plausibility import plausibility_options
 
 
 @click.command("batch")
@@ -61,6 +62,7 @@ def _is_manifest(path: Path) -> bool:
 
 
 @click.command("diff")
+@plausibility_options()       # a spec's fluid.rho outside water
 @click.argument("a", type=click.Path(exists=True, dir_okay=False))
 @click.argument("b", type=click.Path(exists=True, dir_okay=False))
 @click.option("--rtol", type=float, default=1e-9, show_default=True)

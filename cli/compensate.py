@@ -6,9 +6,11 @@ import click
 from .common import DOF_CHOICE, command_line
 from .aliases import renamed
 from .output import SPEC_OUTPUT_HELP, emit, wants_file
+from .plausibility import plausibility_options
 
 
 @click.command("compensate", cls=renamed({"--model": "--source", "--limit": "--torque-limit"}))
+@plausibility_options()       # a spec's fluid.rho outside water
 @click.argument("spec_path", metavar="[SPEC]", required=False,
                 type=click.Path(exists=True, dir_okay=False))
 @click.option("--dof", type=DOF_CHOICE, required=True, help="The DOF to compensate.")

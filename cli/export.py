@@ -4,10 +4,12 @@ from __future__ import annotations
 import click
 
 from auvmodel.pipeline.exports import KINDS
+from .plausibility import plausibility_options
 
 
 
 @click.command("export")
+@plausibility_options()       # a spec's fluid.rho outside water
 @click.argument("spec_path", metavar="SPEC", type=click.Path(exists=True, dir_okay=False))
 @click.option("--kind", type=click.Choice(list(KINDS)), required=True,
               help="; ".join(f"{k}: {what}" for k, (_, _, what) in KINDS.items()) + ".")

@@ -4,9 +4,11 @@ from __future__ import annotations
 import click
 
 from .common import DOF_CHOICE, parse_added_mass, write_output
+from .plausibility import plausibility_options
 
 
 @click.command("linearize")
+@plausibility_options()       # a spec's fluid.rho outside water
 @click.argument("spec_path", metavar="SPEC", type=click.Path(exists=True, dir_okay=False))
 @click.option("--nu0", nargs=6, type=float, metavar="U V W P Q R",
               help="Operating point: body velocities [m/s, rad/s] (default rest).")

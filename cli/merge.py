@@ -4,9 +4,11 @@ from __future__ import annotations
 import click
 
 from .common import DOF_CHOICE, command_line, parse_weights
+from .plausibility import plausibility_options
 
 
 @click.command("merge")
+@plausibility_options()       # a spec's fluid.rho outside water
 @click.argument("spec_path", metavar="SPEC", type=click.Path(exists=True, dir_okay=False))
 @click.option("--dof", type=DOF_CHOICE, multiple=True, help="Only these DOFs.")
 @click.option("--weights", multiple=True, metavar="NAME=W",

@@ -4,9 +4,11 @@ from __future__ import annotations
 import click
 
 from .common import DOFS, parse_added_mass, parse_pairs, write_output
+from .plausibility import plausibility_options
 
 
 @click.command("simulate")
+@plausibility_options()       # a spec's fluid.rho outside water
 @click.argument("spec_paths", metavar="SPEC...", nargs=-1, required=True,
                 type=click.Path(exists=True, dir_okay=False))
 @click.option("--thrust", multiple=True, metavar="DOF=TAU",

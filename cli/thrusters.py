@@ -8,9 +8,11 @@ import click
 from .output import emit, wants_file
 from .common import (DOF_CHOICE, DOFS, EXIT_GATE_FAILED, command_line, parse_pairs,
                      write_output)
+from .plausibility import plausibility_options
 
 
 @click.command("thrusters")
+@plausibility_options()       # a spec's fluid.rho outside water
 @click.argument("spec_path", metavar="[SPEC]", required=False,
                 type=click.Path(exists=True, dir_okay=False))
 @click.option("--layout", type=click.Path(exists=True, dir_okay=False),

@@ -5,9 +5,11 @@ import click
 
 from .common import DOFS, parse_pairs
 from .output import emit
+from .plausibility import plausibility_options
 
 
 @click.command("uncertainty")
+@plausibility_options()       # a spec's fluid.rho outside water
 @click.argument("spec_path", metavar="SPEC", type=click.Path(exists=True, dir_okay=False))
 @click.option("--samples", type=click.IntRange(min=2), default=1000, show_default=True,
               help="Sampled vehicles (corners and the nominal come on top).")

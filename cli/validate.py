@@ -7,9 +7,11 @@ import click
 
 from .common import EXIT_GATE_FAILED
 from .log_options import command_options, log_options
+from .plausibility import plausibility_options
 
 
 @click.command("validate")
+@plausibility_options()       # a spec's fluid.rho outside water
 @click.argument("spec", type=click.Path(dir_okay=False))
 @click.argument("logs", nargs=-1, required=True, type=click.Path())
 @click.option("--min-fit", type=float, metavar="PCT",

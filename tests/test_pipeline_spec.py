@@ -7,7 +7,8 @@ import warnings
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from auvmodel.parsers.errors import ConventionError, ParseError, SpecError
+from auvmodel.parsers.errors import AssumptionWarning, ConventionError, ParseError, SpecError
+from auvmodel.parsers.plausibility import PlausibilityError, allowing
 from auvmodel.pipeline.core import spec as specs
 from auvmodel.pipeline.stages import damping_merge
 from auvmodel.pipeline.stages.fit_damping import FitDampingOptions, fit_damping, merge_spec
@@ -148,4 +149,14 @@ def test_load_dump_property(dofs, rho):
                                                                    "quadratic": None}},
                 "rho": None}, "fit-damping")
         damping_merge.remerge(spec, dof)
-    assert specs.loads(specs.dump(spec)) == specs.plain(spec)
+    if rho is None or 990 <= rho <= 1050:
+        assert specs.loads(specs.dump(spec)) == specs.plain(spec)
+        return
+    # another fluid: refused unless allowed; written under --allow-density it says so
+    with pytest.raises(PlausibilityError, match="outside the density of water"):
+        specs.loads(specs.dump(spec))
+    with allowing(density=True):
+        text = specs.dump(spec)
+    with pytest.warns(AssumptionWarning, match="fluid.allow_density"):
+        back = specs.loads(text)
+    assert back == specs.plain({**spec, "fluid": {**spec["fluid"], "allow_density": True}})

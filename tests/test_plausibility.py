@@ -21,6 +21,7 @@ from conftest import CISCREA, FIXTURES
 
 TABLE = CISCREA / "tables" / "table7_starccm.csv"
 DECAY = FIXTURES / "decay"
+MCC = FIXTURES / "mcc" / "ciscrea_ma2_block.txt"
 
 
 def run(*args):
@@ -112,6 +113,53 @@ def test_manifest_density_refused_at_its_line_unless_allowed(tmp_path):
     path.write_text(text.replace("{rho: 1.02}", "{rho: 1.02, allow_density: true}"))
     with pytest.warns(AssumptionWarning, match="outside water"):
         assert read_manifest(str(path)).data["fluid"]["allow_density"] is True
+
+
+def _spec_with_rho(tmp_path, rho_text: str):
+    spec = tmp_path / "s.yaml"
+    assert run("rigid-body", "--mass", 20, "--cg", 0, 0, 0, "--inertia", 0.3, 0.4, 0.45,
+               "--rho", 1025, "-o", spec).exit_code == 0
+    assert run("added-mass", MCC, "--axes", "fossen", "-o", spec).exit_code == 0
+    assert run("fit-damping", TABLE, "-o", spec, "-q").exit_code == 0
+    text = spec.read_text()
+    assert "rho: 1025.0" in text
+    spec.write_text(text.replace("rho: 1025.0", f"rho: {rho_text}", 1))
+    line = next(i for i, t in enumerate(spec.read_text().splitlines(), 1) if "rho:" in t)
+    return spec, line
+
+
+@pytest.mark.parametrize("command", [["linearize"], ["export", "--kind", "json"], ["merge"],
+                                     ["simulate", "--duration", "1", "--thrust", "surge=1"],
+                                     ["compensate", "--dof", "surge", "--range", "0", "1",
+                                      "--model-coeffs", "5", "25", "--target-linear", "5"]])
+def test_a_spec_density_in_g_per_cm3_is_refused_by_every_command_reading_it(tmp_path, command):
+    spec, line = _spec_with_rho(tmp_path, "1.025")
+    out = tmp_path / "out.yaml"
+    res = run(command[0], spec, *command[1:], "-o", out)
+    assert res.exit_code == 1, res.output
+    assert f"{spec}:{line}: the spec's fluid.rho = 1.025 kg/m^3 is outside" in res.stderr
+    assert "did you mean 1025 kg/m^3?" in res.stderr and not out.exists()
+    res = run(command[0], spec, *command[1:], "-o", out, "--allow-density")
+    assert res.exit_code == 0, res.output
+    assert "used as given" in res.stderr and out.exists()
+
+
+def test_a_spec_written_under_allow_density_says_so_and_reads_back_without_it(tmp_path):
+    spec = tmp_path / "s.yaml"
+    assert run("rigid-body", "--mass", 20, "--cg", 0, 0, 0, "--inertia", 0.3, 0.4, 0.45,
+               "--rho", 1.2, "--allow-density", "-o", spec).exit_code == 0
+    assert run("added-mass", MCC, "--axes", "fossen", "-o", spec).exit_code == 0
+    assert yaml.safe_load(spec.read_text())["fluid"]["allow_density"] is True
+    res = run("linearize", spec, "-o", tmp_path / "lin.yaml")
+    assert res.exit_code == 0, res.output
+    assert "used as given (the spec's fluid.allow_density)" in res.stderr
+    # water needs no mark; a mark that is not a boolean is refused at its line
+    water = tmp_path / "w.yaml"
+    assert run("fit-damping", TABLE, "--rho", "1025", "-o", water, "-q").exit_code == 0
+    assert "allow_density" not in water.read_text()
+    spec.write_text(spec.read_text().replace("allow_density: true", "allow_density: 'yes'"))
+    res = run("linearize", spec, "-o", tmp_path / "lin2.yaml")
+    assert res.exit_code == 1 and "fluid.allow_density must be true or false" in res.stderr
 
 
 # --- NaN cells ----------------------------------------------------------------------------

@@ -19,6 +19,7 @@ from typing import Any
 import yaml
 
 from auvmodel.parsers.errors import ParseError, SpecError
+from auvmodel.parsers.plausibility import WATER_RHO, allowed, check_density
 from auvmodel.parsers.records import DOFS
 from auvmodel.parsers.yamlfile import Located, load as load_located
 
@@ -149,7 +150,7 @@ def dump(spec: dict) -> str:
     """The spec's text; a NaN or infinity anywhere is refused (no command could read the
     file back, and a model with one is not a model)."""
     refuse_non_finite(spec)
-    return HEADER + dump_plain(spec)
+    return HEADER + dump_plain(mark_allowed_density(spec))
 
 
 def refuse_non_finite(doc: Any, where: tuple = ()) -> None:
@@ -199,6 +200,10 @@ def _validated(doc: Located) -> dict:
                               or not math.isfinite(v) or v <= 0):
             raise doc.error(f"fluid.{key} must be a finite positive number or null", "fluid",
                             key, cls=SpecError)
+    if not isinstance(data["fluid"].get("allow_density", False), bool):
+        raise doc.error("fluid.allow_density must be true or false", "fluid", "allow_density",
+                        cls=SpecError)
+    check_fluid_density(data, doc.path, doc.line("fluid", "rho"))
     rp = data["frame"].get("reference_point")
     if not isinstance(rp, dict) or not _vector3(rp.get("position")):
         raise doc.error("frame.reference_point.position must be three numbers [m]", "frame",
@@ -248,6 +253,31 @@ def record_command(spec: dict, command: str, assumptions: list[str]) -> None:
             known.append(a)
     prov.setdefault("commands", []).append(command)
     spec["tool"] = {"name": TOOL_NAME, "version": tool_version()}
+
+
+def check_fluid_density(spec: dict, path: str | None = None, line: int | None = None) -> None:
+    """The spec's fluid.rho within water's range (a density typed in g/cm^3 makes every
+    buoyancy and added-mass scaling 1000x off), unless the spec says ``allow_density: true``
+    under ``fluid:`` (written by a command run with ``--allow-density``) or the running
+    command was given ``--allow-density``."""
+    fluid = spec.get("fluid") or {}
+    own = fluid.get("allow_density") is True
+    check_density(fluid.get("rho"), "the spec's fluid.rho", path, line,
+                  allow=own or allowed("density"),
+                  switch="the spec's fluid.allow_density" if own else "--allow-density"
+                  if allowed("density") else
+                  "--allow-density or `allow_density: true` under the spec's `fluid:`")
+
+
+def mark_allowed_density(spec: dict) -> dict:
+    """``spec`` with ``fluid.allow_density: true`` when its density lies outside water and
+    the running command allowed that: the spec says it was meant, so the commands that read
+    it next accept it without the flag."""
+    rho = (spec.get("fluid") or {}).get("rho")
+    if (isinstance(rho, (int, float)) and not WATER_RHO[0] <= rho <= WATER_RHO[1]
+            and allowed("density") and not spec["fluid"].get("allow_density")):
+        spec = {**spec, "fluid": {**spec["fluid"], "allow_density": True}}
+    return spec
 
 
 def require_same_fluid(spec: dict, rho: float | None, what: str) -> None:

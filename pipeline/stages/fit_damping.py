@@ -20,7 +20,6 @@ import numpy as np
 
 from auvmodel.parsers import registry
 from auvmodel.parsers.errors import ConventionError, FitError
-from auvmodel.parsers.plausibility import check_density
 from auvmodel.parsers.records import (CfdConventions, PublishedFits, SweepFile, Table)
 from auvmodel.parsers.sweepfile import parse_conventions
 
@@ -314,7 +313,7 @@ def update_spec(spec: dict | None, results: list[SourceResult], command: str,
         spec = specs.new_spec(vehicle, rho, None, reference_point)
     else:
         spec = copy.deepcopy(spec)               # the caller's spec is never changed
-        check_density((spec.get("fluid") or {}).get("rho"), "the spec's fluid.rho")
+        specs.check_fluid_density(spec)
         specs.require_same_fluid(spec, spec_rho, command)
         if spec_rho is not None:
             spec["fluid"]["rho"] = spec_rho
