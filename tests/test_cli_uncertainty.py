@@ -86,3 +86,15 @@ def test_linear_margin_and_disagreement_gates():
         "max_margin_percent": 200, "max_force_spread_percent": 100, "max_birge_ratio": 3})}
     assert not gates["margin yaw linear"]["passed"] and gates["margin yaw quadratic"]["passed"]
     assert not gates["force spread yaw"]["passed"] and not gates["disagreement yaw"]["passed"]
+
+
+def test_samples_pitching_through_90_degrees_are_dropped_with_a_warning(tmp_path, spec_file):
+    out = tmp_path / "u.yaml"
+    res = CliRunner().invoke(cli, ["uncertainty", str(spec_file), "--samples", "8", "--dt",
+                                   "0.02", "--duration", "5", "--step", "pitch=40",
+                                   "--no-corners", "-o", str(out), "-q"])
+    assert res.exit_code == 0, res.output + res.stderr
+    assert "8 of 8 samples and the nominal vehicle pitched through ±90°" in res.stderr
+    doc = yaml.safe_load(out.read_text())
+    assert doc["design"]["pitched_over_samples"] == 8 and doc["design"]["failed_samples"] == 8
+    assert any("pitched through" in a for a in doc["assumptions"])

@@ -216,3 +216,16 @@ def test_the_sampling_runs_on_a_dask_cluster():
         remote = run_rows(v, pset, x, man, chunk=10, scheduler=client)
     local = run_rows(v, pset, x, man, chunk=40)
     assert np.array_equal(remote["yaw.steady"], local["yaw.steady"])
+
+
+def test_a_vehicle_pitching_through_90_degrees_is_dropped_and_counted():
+    # Euler angles are singular at θ = ±90°: past it a run is wrong, not inexact
+    v = quiet(vehicle_from_spec, decoupled_spec())
+    e = en.ensemble_of(v, 3)
+    tau = np.zeros((6, 3))
+    tau[4] = [0.0, 0.05, 40.0]                     # pitch torque [N m]: none, small, tumbling
+    rec = en.rk4(e, tau, 10.0, 0.01, record=(4, 10))
+    assert rec.pitched_over.tolist() == [False, False, True]
+    assert rec.finite.tolist() == [True, True, False]
+    assert np.isnan(rec.x[:, 2]).all() and np.isfinite(rec.x[:, :2]).all()
+    assert np.abs(rec.x[0, 1]).max() < np.radians(80)          # the small torque: no flag

@@ -101,12 +101,14 @@ def evaluate(vehicle: Vehicle, pset: ParameterSet, values: np.ndarray,
     ens = sample_ensemble(vehicle, pset, values)
     out: dict = {}
     finite = np.ones(ens.n, bool)
+    pitched_over = np.zeros(ens.n, bool)
     for dof, thrust in man.steps.items():
         k = DOFS.index(dof)
         tau = np.zeros(6)
         tau[k] = thrust
         rec = rk4(ens, tau, man.duration, man.dt, record=(6 + k,), compensate=man.compensate)
         finite &= rec.finite
+        pitched_over |= rec.pitched_over
         y = rec.x[0]
         for name, arr in step_measures(rec.t, y).items():
             out[f"{dof}.{name}"] = arr
@@ -136,6 +138,7 @@ def evaluate(vehicle: Vehicle, pset: ParameterSet, values: np.ndarray,
             out[f"{dof}.pid.phase_margin"] = m.pm
             out[f"{dof}.pid.stable"] = m.stable.astype(float)
     out["finite"] = finite.astype(float)
+    out["pitched_over"] = pitched_over.astype(float)
     return out
 
 

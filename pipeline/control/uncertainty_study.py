@@ -30,7 +30,7 @@ from auvmodel.pipeline.control import sobol
 from auvmodel.pipeline.control.propagation import Manoeuvre, run_rows, summary, unit_of
 from auvmodel.pipeline.control.sampling import grouped_corners, sobol_pair, unit_samples
 
-SCALAR_SKIP = ("finite", "t", "w")
+SCALAR_SKIP = ("finite", "pitched_over", "t", "w")
 
 
 @dataclass(frozen=True)

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from auvmodel.parsers.errors import AuvModelError
+from auvmodel.parsers.errors import AssumptionWarning, AuvModelError
 from auvmodel.parsers.records import DOFS
 
 from auvmodel.pipeline.vehicle.ensemble import free_dofs
@@ -79,6 +79,16 @@ def run(spec: dict, opts: UncertaintyOptions):
                                                progress=opts.progress))
     stats = statistics(res)
     failed = int(np.sum(res.samples["finite"] == 0))
+    pitched = int(np.sum(res.samples["pitched_over"] > 0))
+    if pitched or res.nominal["pitched_over"][0] > 0:
+        # Euler angles are singular at θ = ±90°: such runs are wrong, so they are dropped
+        who = f"{pitched} of {opts.samples} samples" + (
+            " and the nominal vehicle" if res.nominal["pitched_over"][0] > 0 else "")
+        message = (f"{who} pitched through ±90° in the step responses, where Euler angles "
+                   "are singular: those runs are dropped (counted as failed); give smaller "
+                   "--step thrusts or a shorter --duration")
+        warnings.warn(message, AssumptionWarning, stacklevel=2)
+        caught.append(warnings.WarningMessage(message, AssumptionWarning, __file__, 0))
     doc = {
         "auvmodel_uncertainty": 1,
         "vehicle": spec.get("vehicle"),
@@ -88,7 +98,8 @@ def run(spec: dict, opts: UncertaintyOptions):
                    "corners": 0 if res.corners is None else len(res.corner_values),
                    "percentiles_over": "the sampled rows (corners are not random draws)",
                    "envelope_over": "every row: nominal, corners, samples",
-                   "model_runs": res.n_evaluations, "failed_samples": failed},
+                   "model_runs": res.n_evaluations, "failed_samples": failed,
+                   "pitched_over_samples": pitched},
         "parameters": [p.as_block() for p in pset.parameters],
         "exact": [{"quantity": q, "why": why} for q, why in pset.exact],
         "held_dofs": {d: "no damping and no restoring in the spec: held at zero in the "

@@ -208,15 +208,24 @@ def derivatives(e: Ensemble, x: np.ndarray, tau: np.ndarray,
     return np.concatenate([kinematics(eta, nu, trig), _matvec(e.minv, rhs)])
 
 
+#: cos θ below which a vehicle counts as pitched through ±90° (|θ| > 89.4°): the Euler-angle
+#: rates (1/cos θ) are singular there and the fixed step no longer resolves them
+PITCH_SINGULAR_COS = 1e-2
+
+
 @dataclass(frozen=True, eq=False)
 class StepRecord:
     """Recorded channels of an ensemble run: t (T,), x (channels, N, T), and per vehicle
-    whether it stayed finite."""
+    whether it stayed finite and whether it pitched through ±90°.  A vehicle that pitched
+    over has its channels set to NaN (and is not ``finite``): past θ = ±90° Euler angles
+    give a wrong answer, not a slightly inaccurate one, so its run is dropped, as a
+    diverged one is, and counted."""
     t: np.ndarray
     channels: tuple[int, ...]
     x: np.ndarray
     finite: np.ndarray
     final: np.ndarray                   # (12, N) the last state
+    pitched_over: np.ndarray            # (N,) bool
 
 
 def rk4(e: Ensemble, tau, duration: float, dt: float, record=(6, 7, 8, 9, 10, 11),
@@ -239,6 +248,9 @@ def rk4(e: Ensemble, tau, duration: float, dt: float, record=(6, 7, 8, 9, 10, 11
     idx = list(record)
     rec[:, :, 0] = x[idx]
     h2, h6 = dt / 2.0, dt / 6.0
+    # a step can jump over the singular band, so "over" is also cos θ changing sign
+    side = np.where(np.cos(x[4]) < 0, -1.0, 1.0)
+    over = np.zeros(e.n, bool)
     with np.errstate(all="ignore"):      # a diverging vehicle is reported, not an error
         for k in range(1, n_steps + 1):
             k1 = derivatives(e, x, tau, compensate)
@@ -246,9 +258,12 @@ def rk4(e: Ensemble, tau, duration: float, dt: float, record=(6, 7, 8, 9, 10, 11
             k3 = derivatives(e, x + h2 * k2, tau, compensate)
             k4 = derivatives(e, x + dt * k3, tau, compensate)
             x = x + h6 * (k1 + 2.0 * (k2 + k3) + k4)
+            over |= side * np.cos(x[4]) < PITCH_SINGULAR_COS
             rec[:, :, k] = x[idx]
+    rec[:, over, :] = np.nan
+    x[:, over] = np.nan
     finite = np.all(np.isfinite(rec), axis=(0, 2))
-    return StepRecord(np.arange(n_steps + 1) * dt, tuple(record), rec, finite, x)
+    return StepRecord(np.arange(n_steps + 1) * dt, tuple(record), rec, finite, x, over)
 
 
 def linearise(e: Ensemble, nu0, eta0, damping: np.ndarray, step: float = 1e-6):
