@@ -141,13 +141,15 @@ def trajectory(logs, source, fmt, topics, rate, start, stop, window, oe_window,
     from auvmodel.pipeline.stages.trajectory import (TrajectoryOptions, experiment_trajectory,
                                                      identification_report)
 
+    from .progress import reporter
     ident = IdentifyOptions(window=window, oe_window=oe_window,
                             output_error=not equation_error_only, max_relative=max_relative,
                             dofs=tuple(dofs) or None, restoring=not no_restoring)
     opts = TrajectoryOptions(source=source, format=fmt, rate=rate, start=start, stop=stop,
                              identify=ident, topics=tuple(topics) or None,
                              time_offset=time_offset, segments=segments,
-                             commands=command_options(command_map, pwm))
+                             commands=command_options(command_map, pwm),
+                             progress=reporter(quiet))
     spec = specs.read_spec_for_update(out) if wants_file(out) else None
     thrusters = specs.load(thrusters_spec) if thrusters_spec else None
     spec, result = experiment_trajectory(list(logs), spec, command_line(), opts,

@@ -124,3 +124,25 @@ def test_build_reports_its_stages_and_is_silent_with_q(tmp_path):
                                      "-q"])
     assert quiet.exit_code == 0, quiet.stderr
     assert not any(line.startswith("build V") for line in quiet.stderr.splitlines())
+
+
+@pytest.mark.slow
+def test_identification_reports_each_step_and_each_iteration(tmp_path):
+    import warnings
+    from auvmodel.pipeline.experiments import synthetic as sy
+    from auvmodel.pipeline.stages.trajectory import TrajectoryOptions, experiment_trajectory
+    log = tmp_path / "run.csv"
+    sy.write_csv(sy.synthesize(duration=40.0, seed=7), log)
+    told: list[Update] = []
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        experiment_trajectory([str(log)], None, "t", TrajectoryOptions(progress=told.append))
+    assert {u.task for u in told} == {f"identifying from {log}"}
+    notes = [u.note for u in told]
+    assert notes[0] == "" and told[-1].finished and sum(u.finished for u in told) == 1
+    assert notes[1].startswith("read ") and notes[1].endswith(" samples")
+    assert notes[2].startswith("equation error: ")
+    coarse = [n for n in notes if n.startswith("output error, coarse pass: cost ")]
+    fine = [n for n in notes if n.startswith("output error, re-weighted pass: cost ")]
+    assert coarse and fine and notes.index(fine[0]) > notes.index(coarse[-1])
+    assert [u.done for u in told[:-1]] == list(range(len(told) - 1))

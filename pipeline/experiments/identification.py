@@ -119,8 +119,11 @@ class Identification:
     segments: tuple = ()
 
 
-def identify(series: list[Series], opts: IdentifyOptions = IdentifyOptions()) -> Identification:
+def identify(series: list[Series], opts: IdentifyOptions = IdentifyOptions(),
+             tick=None) -> Identification:
     """Identify the model of the module docstring from one or more resampled logs.
+    ``tick(note)``, if given, is told as each step ends (progress: the output-error fit of
+    a long log takes minutes).
 
     Raises
     ------
@@ -184,8 +187,11 @@ def identify(series: list[Series], opts: IdentifyOptions = IdentifyOptions()) ->
     cond = float(np.linalg.cond(aw / np.where(colnorm > 0, colnorm, 1.0)))
     theta, cov, fit_rms, fit_kappa = th_ee, cov_ee, np.zeros(6), np.ones(6)
     offsets, n_windows = (), 0
+    if tick is not None:
+        tick(f"equation error: {len(cols)} parameters from {nu.shape[0]} samples")
     if opts.output_error:
-        oe = output_error(wins_all, th_ee, cols, active, noise, opts.estimate_offsets)
+        oe = output_error(wins_all, th_ee, cols, active, noise, opts.estimate_offsets,
+                          tick=tick)
         theta, cov, fit_rms, fit_kappa, n_windows = (oe.theta, oe.covariance, oe.rms,
                                                      oe.kappa, oe.n_windows)
         offsets = tuple(TimeOffset(tuple("uvwpqr"[j] for j in g), v, se)

@@ -70,7 +70,8 @@ def kappa(residuals: np.ndarray, max_lag: int = 250) -> float:
     return float(max(1.0, 1.0 + 2.0 * np.sum(w * rho)))
 
 
-def levenberg_marquardt(fun, jac, x0, lower, upper, max_iter=30, tol=1e-2, r0=None):
+def levenberg_marquardt(fun, jac, x0, lower, upper, max_iter=30, tol=1e-2, r0=None,
+                        on_iteration=None):
     """Minimise ‖fun(x)‖² within [lower, upper] by Levenberg–Marquardt on the normal
     equations (Marquardt's diagonal scaling; steps projected onto the bounds).  The
     parameters are few (hundreds) and the residuals many, so JᵀJ is small and dense while J
@@ -78,8 +79,9 @@ def levenberg_marquardt(fun, jac, x0, lower, upper, max_iter=30, tol=1e-2, r0=No
     Stops after a step that moved every parameter by less than ``tol`` × its standard error
     (√ of (JᵀJ)⁻¹'s diagonal, the residuals being in units of the noise): Gauss–Newton
     converges quadratically, so the next step would change nothing the intervals could
-    show.  ``r0``: the residuals at ``x0`` if known.  Returns x, its residuals, the last
-    Jacobian (at most ``tol`` standard errors from x) and the number of evaluations."""
+    show.  ``r0``: the residuals at ``x0`` if known; ``on_iteration(cost)`` is told after
+    each accepted step (progress).  Returns x, its residuals, the last Jacobian (at most
+    ``tol`` standard errors from x) and the number of evaluations."""
     x = np.clip(x0, lower, upper)
     r = fun(x) if r0 is None else r0
     cost, lam, n_eval = float(r @ r), 1e-4, int(r0 is None)
@@ -106,6 +108,8 @@ def levenberg_marquardt(fun, jac, x0, lower, upper, max_iter=30, tol=1e-2, r0=No
         se = np.sqrt(np.abs(np.diag(np.linalg.pinv(a))))
         small = np.all(np.abs(x_new - x) <= tol * se)
         x, r, cost, lam = x_new, r_new, c_new, max(lam / 10.0, 1e-12)
+        if on_iteration is not None:
+            on_iteration(cost)
         if small:
             break
     return x, r, jm, n_eval
@@ -174,9 +178,10 @@ def _stack(wins_all, active):
 
 
 def output_error(wins_all, theta0, cols, active, noise, estimate_offsets=True,
-                 max_iter=30) -> OutputErrorResult:
+                 max_iter=30, tick=None) -> OutputErrorResult:
     """Refine θ (module docstring).  ``wins_all``: per log (series, windows, smoothed ν,
-    restoring basis (n, 6, 3)); ``cols``: the θ slots fitted; ``noise``: (6,) σ per DOF."""
+    restoring basis (n, 6, 3)); ``cols``: the θ slots fitted; ``noise``: (6,) σ per DOF;
+    ``tick(note)``: told after each iteration (progress)."""
     dt = wins_all[0][0].dt
     tau, tau_slope, basis, basis_slope, nu0_init, pk = _stack(wins_all, active)
     n_w, n_a, p = tau.shape[0], len(active), len(cols)
@@ -280,7 +285,12 @@ def output_error(wins_all, theta0, cols, active, noise, estimate_offsets=True,
                   np.full(n_c, -MAX_OFFSET), np.full(n_w * n_a, -np.inf)]
     upper = np.r_[np.full(p, np.inf), np.full(n_c, MAX_OFFSET), np.full(n_w * n_a, np.inf)]
     # a coarse first pass: its weights are rough anyway
-    x, r, _, n_eval = levenberg_marquardt(fun, jac, x0, lower, upper, max_iter, tol=1.0)
+    def told(pass_name):
+        if tick is None:
+            return None
+        return lambda cost: tick(f"output error, {pass_name}: cost {cost:.6g}")
+    x, r, _, n_eval = levenberg_marquardt(fun, jac, x0, lower, upper, max_iter, tol=1.0,
+                                          on_iteration=told("coarse pass"))
     # the σ_j estimated from the smoothed log weigh the DOFs only roughly (a DVL
     # interpolated onto the grid hides its noise from the filter): re-weigh with the
     # residual RMS of this fit and continue from it
@@ -288,7 +298,8 @@ def output_error(wins_all, theta0, cols, active, noise, estimate_offsets=True,
     e_all = [r[sl] * sd[j] for sl, j in zip(rows_of, active)]
     sd[active] = [max(float(np.std(e)), 1e-12) for e in e_all]
     r = np.concatenate([e / sd[j] for e, j in zip(e_all, active)])
-    x, r, j_last, more = levenberg_marquardt(fun, jac, x, lower, upper, max_iter, r0=r)
+    x, r, j_last, more = levenberg_marquardt(fun, jac, x, lower, upper, max_iter, r0=r,
+                                             on_iteration=told("re-weighted pass"))
     n_eval += more
     th, delta, nu0 = unpack(x)
     rms, kap = np.zeros(6), np.ones(6)

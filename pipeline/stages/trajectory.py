@@ -21,6 +21,7 @@ from dataclasses import dataclass, replace
 from auvmodel.parsers import registry
 from auvmodel.parsers.errors import FitError
 
+from auvmodel.pipeline.core.progress import Task
 from auvmodel.pipeline.core.provenance import InputFile, folder_sha256
 from auvmodel.pipeline.experiments.identification import (TERMS, Z95, Coefficient,
                                                           Identification, IdentifyOptions,
@@ -49,6 +50,7 @@ class TrajectoryOptions:
     time_offset: float | str = "auto"       # "auto": estimated per sensor clock; or [s]
     segments: str | None = None             # "auto": steady thrust steps only
     commands: CommandOptions = CommandOptions()
+    progress: object = None                 # a pipeline.core.progress reporter
 
 
 def log_format(path: str, fmt: str | None = None) -> str:
@@ -171,10 +173,14 @@ def experiment_trajectory(paths: list[str], spec: dict | None, command: str,
     FitError : no DOF's damping is identifiable from the logs.
     """
     fixed = opts.time_offset != "auto"
-    series = read_series(paths, opts.format, opts.rate, opts.start, opts.stop, opts.topics,
-                         thrusters_from_spec(thrusters_from or spec or {}), opts.commands,
-                         float(opts.time_offset) if fixed else 0.0, opts.segments)
-    ident = identify(series, replace(opts.identify, estimate_offsets=not fixed))
+    names = paths[0] if len(paths) == 1 else f"{len(paths)} logs"
+    with Task(opts.progress, f"identifying from {names}") as step:
+        series = read_series(paths, opts.format, opts.rate, opts.start, opts.stop, opts.topics,
+                             thrusters_from_spec(thrusters_from or spec or {}), opts.commands,
+                             float(opts.time_offset) if fixed else 0.0, opts.segments)
+        step.advance(note=f"read {sum(s.t.size for s in series)} samples")
+        ident = identify(series, replace(opts.identify, estimate_offsets=not fixed),
+                         tick=lambda note: step.advance(note=note))
     inputs = log_inputs(paths, opts.format)
     results = source_blocks(ident, inputs, opts)
     if not results:
