@@ -24,6 +24,7 @@ from typing import Literal
 import numpy as np
 
 from .errors import ConventionError, ParseError, UnitError
+from .plausibility import LARGEST
 from .matrix import (ADDED_MASS, FRAME_UNSTATED, FRAMES, POINT_UNSTATED, SI, SIGN_DERIVATIVE,
                      SIGN_POSITIVE, Matrix6, check_positive)
 from .registry import register_format
@@ -161,7 +162,6 @@ def _block(rows, texts, path, text_of):
     return values, lines, np.ones((n, n), bool)
 
 
-LARGEST = 1e100     # |entry| above this is a damaged value (and overflows the matrix checks)
 MAX_DOF = 600       # 100 bodies: a larger index is a damaged row, not a matrix to allocate
 
 

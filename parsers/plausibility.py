@@ -28,6 +28,9 @@ from typing import Iterator
 from .errors import AssumptionWarning, AuvModelError
 
 WATER_RHO = (990.0, 1050.0)                  # [kg/m^3]
+#: The largest magnitude any reader takes: beyond it a number is a damaged value, and it
+#: overflows what comes next (matrix checks, spline slopes, squares in the fits).
+LARGEST = 1e100
 DENSITY_OPTION = "--allow-density"
 NEGATIVE_OPTION = "--allow-negative"
 

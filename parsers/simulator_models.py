@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import ParseError
+from .plausibility import LARGEST
 from .registry import register_format
 from .textfile import read_text
 
@@ -68,18 +69,25 @@ class SimulatorModel:
     notes: tuple[str, ...] = field(default_factory=tuple)
 
 
-def _num(text: str | None, path: str, what: str) -> float:
+def _num(text: str | None, path: str, what: str, raw: str | None = None) -> float:
+    """``text`` as a number; ``what`` names it ("<mass>"); with the file's ``raw`` text the
+    error names the line of the element's first occurrence."""
+    def where() -> int | None:
+        return None if raw is None else _line_of(raw, what if what.startswith("<")
+                                                 else f"<{what}>")
     try:
         v = float(str(text).strip())
     except (TypeError, ValueError):
-        raise ParseError(f"{what} is not a number: {text!r}", path) from None
-    if not math.isfinite(v):
-        raise ParseError(f"{what} is not finite: {text!r}", path)
+        raise ParseError(f"{what} is not a number: {str(text)[:40]!r}", path, where(),
+                         hint="write a number") from None
+    if not abs(v) <= LARGEST:            # non-finite, or a damaged value that overflows
+        raise ParseError(f"{what} is not a finite number of a plausible size: "
+                         f"{str(text).strip()[:40]!r}", path, where(), hint="repair the value")
     return v
 
 
-def _nums(text: str | None, path: str, what: str) -> list[float]:
-    return [_num(x, path, what) for x in (text or "").split()]
+def _nums(text: str | None, path: str, what: str, raw: str | None = None) -> list[float]:
+    return [_num(x, path, what, raw) for x in (text or "").split()]
 
 
 def _line_of(raw: str, needle: str) -> int | None:
@@ -131,7 +139,7 @@ def read_gz_sdf(path, legacy_quadratic: str = "abs", link_name: str | None = Non
         if not m:
             continue
         i, j = AXES.index(m.group(1)), VELS.index(m.group(3))
-        value = _num(e.text, path, f"<{e.tag}>")
+        value = _num(e.text, path, f"<{e.tag}>", raw)
         if m.group(2):                               # xDotU: legacy added mass
             if m.group(5):
                 continue
@@ -167,12 +175,12 @@ def read_gz_sdf(path, legacy_quadratic: str = "abs", link_name: str | None = Non
     else:
         inertial = link_el.find("inertial")
         if inertial is not None and inertial.find("mass") is not None:
-            mass = _num(inertial.findtext("mass"), path, "<mass>")
-            pose = _nums(inertial.findtext("pose") or "0 0 0 0 0 0", path, "<pose>")
+            mass = _num(inertial.findtext("mass"), path, "<mass>", raw)
+            pose = _nums(inertial.findtext("pose") or "0 0 0 0 0 0", path, "<pose>", raw)
             r_g = np.array(pose[:3], float)
             it = inertial.find("inertia")
             if it is not None:
-                g = {k: _num(it.findtext(k) or "0", path, k) for k in
+                g = {k: _num(it.findtext(k) or "0", path, k, raw) for k in
                      ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
                 inertia = np.array([[g["ixx"], g["ixy"], g["ixz"]],
                                     [g["ixy"], g["iyy"], g["iyz"]],
@@ -181,14 +189,14 @@ def read_gz_sdf(path, legacy_quadratic: str = "abs", link_name: str | None = Non
         if f is not None:
             fam = np.zeros((6, 6))
             for key, (a, b) in zip(FLUID_KEYS, zip(*np.triu_indices(6))):
-                fam[a, b] = fam[b, a] = _num(f.findtext(key) or "0", path, key)
+                fam[a, b] = fam[b, a] = _num(f.findtext(key) or "0", path, key, raw)
         vols, centres = [], []
         for c in link_el.findall("collision"):
             v = _shape_volume(c.find("geometry"), path) if c.find("geometry") is not None \
                 else None
             if v is not None:
                 vols.append(v)
-                centres.append(_nums(c.findtext("pose") or "0 0 0", path, "<pose>")[:3])
+                centres.append(_nums(c.findtext("pose") or "0 0 0", path, "<pose>", raw)[:3])
         if vols:                    # as the Buoyancy system: Σ V and the weighted centre
             volume = float(sum(vols))
             cob = np.average(np.array(centres), axis=0, weights=vols)
@@ -199,7 +207,7 @@ def read_gz_sdf(path, legacy_quadratic: str = "abs", link_name: str | None = Non
     rho = None
     for p in root.iter("plugin"):
         if (p.get("name") or "").endswith("Buoyancy") and p.findtext("uniform_fluid_density"):
-            rho = _num(p.findtext("uniform_fluid_density"), path, "uniform_fluid_density")
+            rho = _num(p.findtext("uniform_fluid_density"), path, "uniform_fluid_density", raw)
     if rho is None:
         not_found.append("fluid density (no Buoyancy system with uniform_fluid_density)")
     if fam is not None and seen_ma and np.any(ma):
@@ -279,7 +287,7 @@ def read_uuv_xacro(path, namespace: str | None = None) -> SimulatorModel:
         text = el.findtext(tag)
         if text is None:
             return None
-        vals = _nums(_resolve(text, props, path, args), path, f"<{tag}>")
+        vals = _nums(_resolve(text, props, path, args), path, f"<{tag}>", raw)
         if n is not None and len(vals) not in n:
             raise ParseError(f"<{tag}> has {len(vals)} values, expected "
                              f"{' or '.join(map(str, n))}", path, _line_of(raw, f"<{tag}>"))
@@ -310,7 +318,7 @@ def read_uuv_xacro(path, namespace: str | None = None) -> SimulatorModel:
     neutral = (link.findtext("neutrally_buoyant") or "0").strip() in ("1", "true")
     plugin = next((p for p in root.iter("plugin") if p.find("link") is not None), None)
     rho = None if plugin is None or plugin.findtext("fluid_density") is None else _num(
-        _resolve(plugin.findtext("fluid_density"), props, path, args), path, "fluid_density")
+        _resolve(plugin.findtext("fluid_density"), props, path, args), path, "fluid_density", raw)
     if rho is None:
         not_found.append("fluid density (no <fluid_density>: the plugin's default is 1028)")
     if vol is None and not neutral:
@@ -343,7 +351,7 @@ def read_uuv_params(path) -> SimulatorModel:
         except (TypeError, ValueError):
             raise doc.error(f"'{'.'.join(map(str, keys))}' must hold numbers", *keys,
                             hint="write a list of numbers") from None
-        if not (np.abs(a) <= 1e100).all():        # non-finite, or overflowing the checks
+        if not (np.abs(a) <= LARGEST).all():      # non-finite, or overflowing the checks
             raise doc.error(f"'{'.'.join(map(str, keys))}' holds a non-finite number or one "
                             "beyond any physical value", *keys, hint="repair the value")
         return a

@@ -297,7 +297,7 @@ def _scan(path: str, text: str, layout: HeaderLayout, n: int):
             fields = fields[:-1]
         cut = index == last_index and not ends_with_newline(text)
         if cut and len(fields) == n and not fields[-1].strip() and layout.sep != "ws":
-            raise ParseError(f"the last line is truncated (its last field is empty and the "
+            raise ParseError("the last line is truncated (its last field is empty and the "
                              "file has no final newline)", path, lineno, text=line,
                              hint="the solver was probably still writing; delete the line or "
                                   "re-export the file")

@@ -33,6 +33,7 @@ import numpy as np
 
 from . import experiments as ex
 from .errors import ParseError
+from .plausibility import LARGEST
 from .records import DOFS, frozen_array
 from .registry import register_format
 
@@ -216,12 +217,15 @@ def thrust_rows(lines: list[str], h: int, sep, headers: list[str],
     decimal = ex.decimal_of(lines, h + 1, sep)
     for lineno, text, fields in ex.data_rows(lines, h + 1, sep, len(headers), path):
         cmd = ex.number(fields[0], path, lineno, "command", text, decimal)
-        if not math.isfinite(cmd) or (magnitudes and cmd < 0):
-            raise ParseError(f"command '{fields[0].strip()}' is not a "
-                             f"{'magnitude ≥ 0' if magnitudes else 'finite number'}", path,
+        if not abs(cmd) <= LARGEST:           # NaN, inf, or a damaged 1e308
+            raise ParseError(f"command '{fields[0].strip()}' is not a finite number of a "
+                             f"plausible size (at most {LARGEST:.0e})", path, lineno,
+                             text=text, hint="repair the value: every row needs its command")
+        if magnitudes and cmd < 0:
+            raise ParseError(f"command '{fields[0].strip()}' is not a magnitude ≥ 0", path,
                              lineno, text=text,
                              hint="write command magnitudes; the direction is in the column "
-                                  "name" if magnitudes else "every row needs its command")
+                                  "name")
         if commands and cmd <= commands[-1]:
             raise ParseError(f"command {cmd:g} does not increase (previous {commands[-1]:g})",
                              path, lineno, text=text, hint="sort the rows by command and "
@@ -236,7 +240,7 @@ def thrust_rows(lines: list[str], h: int, sep, headers: list[str],
                                  "measured thrust", path, lineno, text=text,
                                  hint="write the measured value, or leave the cell empty if "
                                       "this command was not measured")
-            if math.isinf(v) or v < 0:
+            if v > LARGEST or v < 0:
                 raise ParseError(f"column '{headers[j]}': {fields[j].strip()} is not a "
                                  "thrust magnitude ≥ 0", path, lineno, text=text,
                                  hint="write magnitudes; the direction is in the column name")

@@ -159,7 +159,7 @@ def _physical(path, rho, length, out, gdf, bodies, need: bool):
                 continue
             if mine is not None and not math.isclose(float(mine), theirs, rel_tol=1e-6):
                 raise ConventionError(f"{key} = {mine} disagrees with {theirs} in {s_path}",
-                                      s_path, s_lines.get(key), hint=f"drop one of them")
+                                      s_path, s_lines.get(key), hint="drop one of them")
             if mine is None and key != "bodies":
                 prov[key] = f"{s_path}:{s_lines.get(key)}"
         rho = rho if rho is not None else s_rho

@@ -5,6 +5,7 @@ import math
 import re
 
 from .errors import ParseError
+from .plausibility import LARGEST  # noqa: F401  (the WAMIT readers take it from here)
 from .table import parse_number
 
 # one way to match each number (no "\d+\.?\d*", which backtracks quadratically on a long
@@ -18,8 +19,6 @@ _OVERFLOW = "(asterisks mean the value overflowed WAMIT's E14.6 field)"
 #: The largest mode number read: 100 bodies.  A larger index is a damaged row, and taking it
 #: would size a (6N x 6N) matrix from it (an index of 1e20 overflows int64 outright).
 MAX_MODE = 600
-#: The largest magnitude read: beyond it a value is damaged (and the matrix checks overflow).
-LARGEST = 1e100
 
 
 def unit_of_gravity(gravity: float, path: str, line: int, override: str | None = None

@@ -591,6 +591,40 @@ def test_uuv_params_added_mass_of_1e308_is_refused(tmp_path):
     assert err.value.line == 2
 
 
+@pytest.mark.parametrize("where", ["added_mass", "fluid_density"])
+def test_uuv_xacro_value_of_1e308_is_refused_at_its_line(tmp_path, where):
+    """1e308 in <added_mass> reached the eigenvalue checks (LinAlgError)."""
+    ma = ["1"] + ["0"] * 35
+    rho = "1028"
+    if where == "added_mass":
+        ma[14] = "1e308"
+    else:
+        rho = "1e308"
+    path = tmp_path / "r.xacro"
+    path.write_text(
+        '<?xml version="1.0"?>\n<robot name="r"><gazebo>\n'
+        '<plugin name="p" filename="libuuv_underwater_object_ros_plugin.so">\n'
+        f"<fluid_density>{rho}</fluid_density>\n"
+        '<link name="b"><volume>0.1</volume><center_of_buoyancy>0 0 0.01</center_of_buoyancy>\n'
+        "<hydrodynamic_model><type>fossen</type>\n"
+        f"<added_mass>{' '.join(ma)}</added_mass>\n"
+        "<linear_damping>-1 -1 -1 -1 -1 -1</linear_damping>\n"
+        "</hydrodynamic_model></link></plugin></gazebo></robot>\n")
+    with pytest.raises(ParseError, match="not a finite number of a plausible size") as err:
+        registry.read(path, format="uuv-xacro")
+    assert err.value.line == (7 if where == "added_mass" else 4)
+
+
+def test_propeller_command_of_1e308_is_refused_at_its_line(tmp_path):
+    """A command of 1e308 overflowed the thrust curve's slopes (ValueError in the spline)."""
+    path = tmp_path / "propeller_bollard.csv"
+    path.write_text("command (signal),forward (N),reverse (N)\n30,0.0277,0.0196\n"
+                    "40,0.2493,0.1763\n1e308,10.0,7.07\n")
+    with pytest.raises(ParseError, match="plausible size") as err:
+        registry.read(path, format="propeller-thrust")
+    assert err.value.line == 4
+
+
 def test_model_json_with_a_4000_digit_integer_is_refused(tmp_path):
     path = tmp_path / "m.json"
     path.write_text('{"format": "auvmodel-fossen-model", "mass": ' + "9" * 5000 + "}\n")

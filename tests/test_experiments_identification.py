@@ -168,3 +168,18 @@ def test_roll_and_pitch_stiffness_identified_where_the_attitude_moves(tmp_path):
         r = ident.dofs[dof]
         assert r.damping_identified and r.inertia.value == pytest.approx(sy.ROV.mass[j],
                                                                          rel=0.003)
+
+
+def test_a_negative_estimate_is_not_identified_and_says_why():
+    """The equation-error step is unbounded: on damaged data it gave a linear damping of
+    -2.9e-47, refused only when the spec was written (naming a spec key, not the log)."""
+    from auvmodel.pipeline.experiments.identification import _dof_results
+    speed = np.zeros((200, 6))
+    speed[:, 0] = np.linspace(0.05, 1.0, 200)
+    theta, cov = np.array([30.0, -2.9, 25.0]), np.diag([1e-4, 1e-4, 1e-4])
+    with pytest.warns(FitWarning, match=r"surge linear: not identifiable .*-2\.9 .* negative"):
+        r = _dof_results(theta, cov, [0, 6, 12], [0], speed, np.ones(6), np.ones(6),
+                         IdentifyOptions())["surge"]
+    assert r.linear.status == "not-identifiable" and r.linear.value is None
+    assert (r.inertia.status, r.quadratic.status) == ("identified", "identified")
+    assert not r.damping_identified             # so no damping source is written from it

@@ -234,6 +234,16 @@ def _dof_results(theta, cov, cols, active, speed, fit_rms, fit_kappa, opts):
                 coefs[k] = Coefficient(None, None, coefs[k].stderr, "not-identifiable",
                                        f"speed range too narrow to separate D_L from D_Q "
                                        f"((high - low) / high < {opts.min_speed_span:g})")
+        for k in range(3):
+            # the equation-error step is unbounded: damaged or unexciting data can give a
+            # negative inertia or damping, which no physical vehicle has (the output-error
+            # step bounds them at zero); it is not identified, and says why
+            c = coefs[k]
+            if c.status == "identified" and c.value < 0:
+                coefs[k] = Coefficient(None, None, c.stderr, "not-identifiable",
+                                       f"the estimate {c.value:.3g} (95 % interval "
+                                       f"{c.ci95[0]:.3g} to {c.ci95[1]:.3g}) is negative, "
+                                       "which is not physical")
         rho = float("nan") if corr is None else corr
         for k in (1, 2):
             if coefs[k].status != "identified":
