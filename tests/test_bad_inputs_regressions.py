@@ -644,3 +644,23 @@ def test_spec_with_text_in_a_sources_half_difference_is_refused(tmp_path):
     lines[k] = lines[k].partition("half_difference:")[0] + "half_difference: [abc, 0.0]\n"
     src.write_text("".join(lines))
     refused(run("merge", src, "-q"), src)
+
+
+@pytest.mark.parametrize("value", [".inf", "-.inf", ".nan"])
+def test_spec_with_a_non_finite_margin_is_refused_at_its_line_on_load(tmp_path, value):
+    """A derived number (a margin's percent) was not checked on load: compensate carried
+    -inf through and refused only when writing, naming a key but not the file."""
+    src = tmp_path / "s.yaml"
+    sweep = tmp_path / "t.csv"
+    sweep.write_text("speed (m/s),surge (N)\n0.1,0.27\n0.2,1.06\n0.3,2.4\n0.4,4.2\n")
+    assert run("fit-damping", sweep, "-q", "-o", src).exit_code == 0
+    lines = src.read_text().splitlines(keepends=True)
+    k = next(i for i, t in enumerate(lines) if t.strip().startswith("percent:"))
+    lines[k] = lines[k].partition("percent:")[0] + f"percent: {value}\n"
+    src.write_text("".join(lines))
+    before = src.read_bytes()
+    res = run("compensate", src, "--dof", "surge", "--range", "0", "0.4", "--model-coeffs",
+              "5", "25", "--target-linear", "20", "-o", src)
+    assert res.exit_code == 1
+    assert f"{src}:{k + 1}: damping.surge.margin." in res.stderr
+    assert "is not a finite number" in res.stderr and src.read_bytes() == before

@@ -4,6 +4,9 @@ from __future__ import annotations
 import copy
 import math
 
+import pytest
+
+from auvmodel.parsers.errors import SpecError
 from auvmodel.pipeline.core import spec as specs
 from auvmodel.pipeline.core.diff import IGNORED_KEYS, diff_specs
 
@@ -108,6 +111,14 @@ def test_structural_differences_are_drift():
 
 def test_round_trip_through_yaml_has_no_drift():
     a = _spec()
-    b = specs.loads(specs.dump_plain(a))      # (dump itself refuses the NaN _spec holds)
+    a["damping"]["surge"]["sources"]["pool"]["symmetric"]["residual"][2] = 0.3
+    b = specs.loads(specs.dump(a))
     assert not diff_specs(a, b).drift
     assert diff_specs(a, b).as_dict()["drift"] is False
+    # the NaN _spec holds is refused both ways: by dump, and by load naming its line
+    nan = _spec()
+    with pytest.raises(SpecError, match=r"with nan at damping.surge.sources.pool.symmetric"):
+        specs.dump(nan)
+    with pytest.raises(SpecError, match=r"residual\[2\]: nan is not a finite number") as e:
+        specs.loads(specs.dump_plain(nan))
+    assert e.value.line is not None

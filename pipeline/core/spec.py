@@ -153,24 +153,38 @@ def dump(spec: dict) -> str:
     return HEADER + dump_plain(mark_allowed_density(spec))
 
 
-def refuse_non_finite(doc: Any, where: tuple = ()) -> None:
-    """``SpecError`` naming the key path of the first NaN or infinity in ``doc``."""
+def first_non_finite(doc: Any, where: tuple = ()) -> tuple[tuple, float] | None:
+    """(key path, value) of the first NaN or infinity in ``doc``, or None."""
     if isinstance(doc, dict):
-        for k, v in doc.items():
-            refuse_non_finite(v, (*where, k))
+        items = doc.items()
     elif isinstance(doc, (list, tuple)) or hasattr(doc, "tolist"):
-        items = doc.tolist() if hasattr(doc, "tolist") else doc
-        if isinstance(items, list):
-            for i, v in enumerate(items):
-                refuse_non_finite(v, (*where, i))
-        else:
-            refuse_non_finite(items, where)
-    elif isinstance(doc, float) and not math.isfinite(doc):
-        key = "".join(f"[{k}]" if isinstance(k, int) else f".{k}" for k in where).lstrip(".")
-        raise SpecError(f"refusing to write a spec with {doc!r} at {key or 'the top'}: every "
-                        "number in a spec must be finite",
-                        hint="check the inputs and options that produced this value "
-                             "(nothing was written)")
+        listed = doc.tolist() if hasattr(doc, "tolist") else doc
+        if not isinstance(listed, list):
+            return first_non_finite(listed, where)
+        items = enumerate(listed)
+    else:
+        return (where, doc) if isinstance(doc, float) and not math.isfinite(doc) else None
+    for k, v in items:
+        found = first_non_finite(v, (*where, k))
+        if found is not None:
+            return found
+    return None
+
+
+def _key_text(where: tuple) -> str:
+    return "".join(f"[{k}]" if isinstance(k, int) else f".{k}" for k in where).lstrip(".")
+
+
+def refuse_non_finite(doc: Any) -> None:
+    """``SpecError`` naming the key path of the first NaN or infinity in ``doc`` (a spec
+    about to be written)."""
+    found = first_non_finite(doc)
+    if found is not None:
+        where, value = found
+        raise SpecError(f"refusing to write a spec with {value!r} at "
+                        f"{_key_text(where) or 'the top'}: every number in a spec must be "
+                        "finite", hint="check the inputs and options that produced this value "
+                                       "(nothing was written)")
 
 
 # --- load ----------------------------------------------------------------------------
@@ -194,6 +208,13 @@ def _validated(doc: Located) -> dict:
     for key in ("frame", "fluid", "damping", "provenance"):
         if not isinstance(data.get(key), dict):
             raise doc.error(f"'{key}' must be a mapping", key, cls=SpecError)
+    found = first_non_finite(data)
+    if found is not None:                     # any number, derived ones (margins) included
+        where, value = found
+        raise doc.error(f"{_key_text(where)}: {value!r} is not a finite number", *where,
+                        hint="every number in a spec is finite; repair the value or "
+                             "re-create the spec with the command that wrote it",
+                        cls=SpecError)
     for key in ("rho", "g"):
         v = data["fluid"].get(key)
         if v is not None and (not isinstance(v, (int, float)) or isinstance(v, bool)
