@@ -5,6 +5,7 @@ import math
 from typing import Any
 
 from .errors import ParseError
+from .plausibility import LARGEST
 from .records import DOFS
 from .yamlfile import Located
 
@@ -21,6 +22,10 @@ def number(doc: Located, value: Any, *keys, positive: bool = False, optional: bo
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise doc.error(f"'{'.'.join(map(str, keys))}' must be a finite number, not "
                         f"{short(value)}", *keys)
+    if abs(value) > LARGEST:         # a damaged value: its squares overflow to inf and nan
+        raise doc.error(f"'{'.'.join(map(str, keys))}' = {short(value)} is beyond any "
+                        f"physical value (at most {LARGEST:.0e})", *keys,
+                        hint="repair the value")
     if positive and value <= 0:
         raise doc.error(f"'{'.'.join(map(str, keys))}' must be positive", *keys)
     return float(value)

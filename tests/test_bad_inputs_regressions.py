@@ -664,3 +664,14 @@ def test_spec_with_a_non_finite_margin_is_refused_at_its_line_on_load(tmp_path, 
     assert res.exit_code == 1
     assert f"{src}:{k + 1}: damping.surge.margin." in res.stderr
     assert "is not a finite number" in res.stderr and src.read_bytes() == before
+
+
+def test_published_fit_speed_of_1e308_is_refused_at_its_line(tmp_path):
+    """A finite but damaged speed range made the force band inf: refused only at the write,
+    naming a spec key and no file."""
+    path = tmp_path / "fit.yaml"
+    path.write_text("auvmodel_published_fit: 1\nfits:\n"
+                    "  - {dof: yaw, linear: 0.03, quadratic: 0.35, speed_range: [0.0, 1.0e+308]}\n")
+    out = tmp_path / "s.yaml"
+    text = refused(run("fit-damping", path, "-o", out), path, 3)
+    assert "beyond any physical value" in text and not out.exists()
