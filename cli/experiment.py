@@ -142,6 +142,7 @@ def trajectory(logs, source, fmt, topics, rate, start, stop, window, oe_window,
                                                      identification_report)
 
     from .progress import reporter
+
     ident = IdentifyOptions(window=window, oe_window=oe_window,
                             output_error=not equation_error_only, max_relative=max_relative,
                             dofs=tuple(dofs) or None, restoring=not no_restoring)

@@ -73,8 +73,8 @@ def _num(text: str | None, path: str, what: str, raw: str | None = None) -> floa
     """``text`` as a number; ``what`` names it ("<mass>"); with the file's ``raw`` text the
     error names the line of the element's first occurrence."""
     def where() -> int | None:
-        return None if raw is None else _line_of(raw, what if what.startswith("<")
-                                                 else f"<{what}>")
+        tag = what if what.startswith("<") else f"<{what}>"
+        return None if raw is None else _line_of(raw, tag)
     try:
         v = float(str(text).strip())
     except (TypeError, ValueError):

@@ -5,7 +5,7 @@ import math
 import re
 
 from .errors import ParseError
-from .plausibility import LARGEST  # noqa: F401  (the WAMIT readers take it from here)
+from .plausibility import LARGEST
 from .table import parse_number
 
 # one way to match each number (no "\d+\.?\d*", which backtracks quadratically on a long

@@ -12,7 +12,8 @@ import numpy as np
 
 from .matrix import NONDIMENSIONAL
 from .table import parse_number
-from .wamit_common import LARGEST, MAX_MODE
+from .plausibility import LARGEST
+from .wamit_common import MAX_MODE
 from .textfile import head_lines
 from .wamit_records import Block, HydroCoefficients
 

@@ -40,6 +40,14 @@ def refused(res, path, line: int | None = None) -> str:
     return res.stderr
 
 
+def read_refused(path, fmt: str, **options) -> ParseError:
+    """The reader of ``fmt`` refuses ``path`` with a ParseError that names it."""
+    with pytest.raises(ParseError) as err:
+        registry.read(path, format=fmt, **options)
+    assert err.value.path == str(path), err.value
+    return err.value
+
+
 # --- YAML: alias bombs, deep nesting, recursive aliases, everywhere YAML is read
 
 def test_yaml_alias_bomb_is_refused_at_its_line(tmp_path):
@@ -107,17 +115,15 @@ def test_utf16_with_a_mark_reads_like_utf8_and_without_one_is_refused(tmp_path):
     assert list(b.columns[1].values) == pytest.approx(list(a.columns[1].values))
     bare = tmp_path / "c.csv"
     bare.write_bytes(text.encode("utf-16-le"))
-    with pytest.raises(ParseError) as err:
-        registry.read(bare, format="plain-table")
-    assert "UTF-16" in err.value.message and err.value.path == str(bare)
+    err = read_refused(bare, "plain-table")
+    assert "UTF-16" in err.message
 
 
 def test_an_error_quotes_a_short_printable_excerpt(tmp_path):
     path = tmp_path / "t.csv"
     path.write_text("speed (m/s),surge (N)\n0.1,0.27\n0.2,\x1b[31m" + "9" * 500 + "x\n")
-    with pytest.raises(ParseError) as err:
-        registry.read(path, format="plain-table")
-    text = err.value.text
+    err = read_refused(path, "plain-table")
+    text = err.text
     assert text is not None and len(text) <= 84 and "\x1b" not in text and "\\x1b" in text
 
 
@@ -142,9 +148,8 @@ def test_fifo_is_refused_without_blocking(tmp_path):
 
 @pytest.mark.parametrize("path", ["/dev/zero", "/dev/null"])
 def test_devices_are_refused(path):
-    with pytest.raises(ParseError) as err:
-        registry.read(path, format="plain-table")
-    assert "device" in err.value.message
+    err = read_refused(path, "plain-table")
+    assert "device" in err.message
 
 
 def test_directory_is_refused_by_the_cli(tmp_path):
@@ -171,9 +176,8 @@ def test_wamit_mode_index_beyond_any_body_is_refused(tmp_path, mode):
     rows = [f"-1.0 {i} {i} 1.0" for i in range(1, 7)] + [f"-1.0 {mode} 1 0.5"]
     path = tmp_path / "m.1"
     path.write_text("\n".join(rows) + "\n")
-    with pytest.raises(ParseError) as err:
-        registry.read(path, format="wamit-1", nondimensional=True)
-    assert (err.value.path, err.value.line) == (str(path), 7)
+    err = read_refused(path, "wamit-1", nondimensional=True)
+    assert err.line == 7
 
 
 def test_tracker_rows_out_of_time_order_are_refused(tmp_path):
@@ -182,9 +186,8 @@ def test_tracker_rows_out_of_time_order_are_refused(tmp_path):
     lines[46], lines[63] = lines[63], lines[46]
     path = tmp_path / "track.txt"
     path.write_text("".join(lines))
-    with pytest.raises(ParseError) as err:
-        registry.read(path, format="tracker-text")
-    assert err.value.line == 48 and "does not increase" in err.value.message
+    err = read_refused(path, "tracker-text")
+    assert err.line == 48 and "does not increase" in err.message
 
 
 def test_damaged_mat_file_is_refused(tmp_path):
@@ -198,9 +201,7 @@ def test_damaged_mat_file_is_refused(tmp_path):
     raw[130:140] = b"\xff" * 10
     path = tmp_path / "v.mat"
     path.write_bytes(bytes(raw))
-    with pytest.raises(ParseError) as err:
-        registry.read(path, format="mss-mat")
-    assert err.value.path == str(path)
+    read_refused(path, "mss-mat")                 # the refusal names the file
 
 
 # --- numeric steps that once raised on degenerate or non-finite input
@@ -334,9 +335,8 @@ def test_a_quoted_field_beyond_csvs_limit_names_its_line(tmp_path, fmt, text):
 def test_report_table_with_an_infinite_value_is_refused(tmp_path):
     path = tmp_path / "r.csv"
     path.write_text("Report Name, Value, Unit, \nDrag, Infinity, N, \n")
-    with pytest.raises(ParseError) as err:
-        registry.read(path, format="starccm-report")
-    assert err.value.line == 2
+    err = read_refused(path, "starccm-report")
+    assert err.line == 2
 
 
 def test_fit_refuses_non_finite_points_naming_the_source():
@@ -353,9 +353,8 @@ def test_mcc_list_index_beyond_any_body_is_refused(tmp_path, index):
     rows = [f"{i} {i} 1.0" for i in range(1, 7)] + [f"6 {index} 0.5"]
     path = tmp_path / "m.txt"
     path.write_text("# kg / kg.m / kg.m^2\nI J value\n" + "\n".join(rows) + "\n")
-    with pytest.raises(ParseError) as err:
-        registry.read(path, format="mcc")
-    assert (err.value.path, err.value.line) == (str(path), 9)
+    err = read_refused(path, "mcc")
+    assert err.line == 9
 
 
 def test_a_row_with_a_hundred_thousand_extra_fields_is_refused_quickly(tmp_path):
@@ -383,9 +382,8 @@ def test_a_long_run_of_digits_does_not_stall_the_format_sniffers(tmp_path):
 def test_gdf_panel_count_with_thousands_of_digits_is_refused(tmp_path):
     path = tmp_path / "h.gdf"
     path.write_text("hull\n1.0 9.80665\n0 0\n" + "9" * 5000 + "\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n")
-    with pytest.raises(ParseError) as err:
-        registry.read(path, format="wamit-gdf")
-    assert err.value.line == 4
+    err = read_refused(path, "wamit-gdf")
+    assert err.line == 4
 
 
 def test_published_fit_direction_inf_is_refused(tmp_path):
@@ -399,9 +397,8 @@ def test_published_fit_direction_inf_is_refused(tmp_path):
 def test_mat_file_that_crashes_scipys_reader_is_refused():
     """Byte flips that make scipy.io.loadmat die with SIGSEGV (read in a child now)."""
     path = Path(__file__).parent / "data" / "mss_mat_crashes_scipy.mat"
-    with pytest.raises(ParseError) as err:
-        registry.read(path, format="mss-mat")
-    assert err.value.path == str(path) and "MAT" in err.value.message
+    err = read_refused(path, "mss-mat")
+    assert "MAT" in err.message
 
 
 def test_pmm_history_with_one_wild_sample_is_refused_not_singular(tmp_path):
@@ -453,9 +450,7 @@ def test_fit_refuses_a_speed_whose_square_overflows():
 def test_model_json_nested_too_deeply_is_refused(tmp_path):
     path = tmp_path / "m.json"
     path.write_text("[" * 100_000 + "]" * 100_000)
-    with pytest.raises(ParseError) as err:
-        registry.read(path, format="model-json")
-    assert err.value.path == str(path)
+    read_refused(path, "model-json")                 # the refusal names the file
 
 
 def test_spec_with_text_in_the_added_mass_interval_is_refused_at_load(tmp_path):
@@ -510,9 +505,8 @@ def test_wamit_value_of_1e400_is_refused_by_the_fast_path_too(tmp_path):
     rows = [f"-1.0 {i} {i} 1.0" for i in range(1, 7)] + ["-1.0 1 5 1e400"]
     path = tmp_path / "m.1"
     path.write_text("\n".join(rows) + "\n")
-    with pytest.raises(ParseError) as err:
-        registry.read(path, format="wamit-1", nondimensional=True)
-    assert err.value.line == 7
+    err = read_refused(path, "wamit-1", nondimensional=True)
+    assert err.line == 7
 
 
 def test_thrust_schedule_value_beyond_any_vehicle_is_refused(tmp_path):
@@ -520,9 +514,8 @@ def test_thrust_schedule_value_beyond_any_vehicle_is_refused(tmp_path):
     path = tmp_path / "s.csv"
     path.write_text("t (s),X (N),Y (N),Z (N),K (N m),M (N m),N (N m)\n0,-1e20,0,0,0,0,0\n"
                     "10,0,0,0,0,0,0.5\n")
-    with pytest.raises(ParseError) as err:
-        registry.read(path, format="thrust-schedule")
-    assert err.value.line == 2 and "beyond" in err.value.message
+    err = read_refused(path, "thrust-schedule")
+    assert err.line == 2 and "beyond" in err.message
 
 
 @pytest.mark.slow
@@ -551,9 +544,8 @@ def test_wamit_out_table_row_beyond_its_bodies_is_refused(tmp_path):
     text[k] = text[k].replace("5", "50", 1)
     path = tmp_path / "run.out"
     path.write_text("".join(text))
-    with pytest.raises(ParseError) as err:
-        registry.read(path, format="wamit-out")
-    assert err.value.line == k + 1
+    err = read_refused(path, "wamit-out")
+    assert err.line == k + 1
 
 
 @pytest.mark.parametrize("fmt, name", [("wamit-1", "m.1"), ("mcc", "m.mcc")])
@@ -568,27 +560,23 @@ def test_matrix_entry_of_1e308_is_refused(tmp_path, fmt, name):
                          for j in range(6)) for i in range(6)]
         path.write_text("# kg / kg.m / kg.m^2\n" + "\n".join(rows) + "\n")
         options = {}
-    with pytest.raises(ParseError) as err:
-        registry.read(path, format=fmt, **options)
-    assert err.value.line == (7 if fmt == "wamit-1" else 2)
+    assert read_refused(path, fmt, **options).line == (7 if fmt == "wamit-1" else 2)
 
 
 def test_waypoint_beyond_any_mission_is_refused(tmp_path):
     """A waypoint at -1e308 m sent the mission simulation on forever."""
     path = tmp_path / "w.csv"
     path.write_text("x (m),y (m)\n-1e308,0\n20,0\n")
-    with pytest.raises(ParseError) as err:
-        registry.read(path, format="waypoints")
-    assert err.value.line == 2
+    err = read_refused(path, "waypoints")
+    assert err.line == 2
 
 
 def test_uuv_params_added_mass_of_1e308_is_refused(tmp_path):
     path = tmp_path / "params.yaml"
     path.write_text("mass: 10\nMa: [1, 1, 1e308, 0.1, 0.1, 0.1]\n"
                     "linear_damping: [-1, -1, -1, -1, -1, -1]\n")
-    with pytest.raises(ParseError) as err:
-        registry.read(path, format="uuv-params")
-    assert err.value.line == 2
+    err = read_refused(path, "uuv-params")
+    assert err.line == 2
 
 
 @pytest.mark.parametrize("where", ["added_mass", "fluid_density"])
@@ -628,9 +616,7 @@ def test_propeller_command_of_1e308_is_refused_at_its_line(tmp_path):
 def test_model_json_with_a_4000_digit_integer_is_refused(tmp_path):
     path = tmp_path / "m.json"
     path.write_text('{"format": "auvmodel-fossen-model", "mass": ' + "9" * 5000 + "}\n")
-    with pytest.raises(ParseError) as err:
-        registry.read(path, format="model-json")
-    assert err.value.path == str(path)
+    read_refused(path, "model-json")                 # the refusal names the file
 
 
 def test_spec_with_text_in_a_sources_half_difference_is_refused(tmp_path):

@@ -223,30 +223,16 @@ def cases() -> list[Case]:
     return out
 
 
-_REPORT_SWEEP = """\
-auvmodel_sweep: 1
-source: report
-dof: surge
-rho: 1023.0
-speed_unit: m/s
-column: Drag
-runs:
-  - {speed: 0.1, file: {INNAME}}
-  - {speed: 0.2, file: report_b.csv}
-  - {speed: 0.3, file: report_c.csv}
-"""
-_RESIDUALS_SWEEP = """\
-auvmodel_sweep: 1
-source: residuals
-dof: surge
-rho: 1023.0
-speed_unit: m/s
-column: Drag
-runs:
-  - {speed: 0.1, file: report_a.csv, residuals: {INNAME}}
-  - {speed: 0.2, file: report_b.csv}
-  - {speed: 0.3, file: report_c.csv}
-"""
+def _report_sweep(source: str, first_run: str) -> str:
+    """A sweep file over three STAR-CCM+ reports whose first run names the input."""
+    return ("auvmodel_sweep: 1\nsource: " + source + "\ndof: surge\nrho: 1023.0\n"
+            "speed_unit: m/s\ncolumn: Drag\nruns:\n  - " + first_run + "\n"
+            "  - {speed: 0.2, file: report_b.csv}\n  - {speed: 0.3, file: report_c.csv}\n")
+
+
+_REPORT_SWEEP = _report_sweep("report", "{speed: 0.1, file: {INNAME}}")
+_RESIDUALS_SWEEP = _report_sweep("residuals",
+                                 "{speed: 0.1, file: report_a.csv, residuals: {INNAME}}")
 _DECAY_SETUP = """\
 auvmodel_decay_setup: 1
 dof: surge

@@ -282,12 +282,15 @@ def check_fluid_density(spec: dict, path: str | None = None, line: int | None = 
     under ``fluid:`` (written by a command run with ``--allow-density``) or the running
     command was given ``--allow-density``."""
     fluid = spec.get("fluid") or {}
-    own = fluid.get("allow_density") is True
+    # how the density was (or can be) allowed, for the warning or the refusal's hint
+    if fluid.get("allow_density") is True:
+        switch = "the spec's fluid.allow_density"
+    elif allowed("density"):
+        switch = "--allow-density"
+    else:
+        switch = "--allow-density or `allow_density: true` under the spec's `fluid:`"
     check_density(fluid.get("rho"), "the spec's fluid.rho", path, line,
-                  allow=own or allowed("density"),
-                  switch="the spec's fluid.allow_density" if own else "--allow-density"
-                  if allowed("density") else
-                  "--allow-density or `allow_density: true` under the spec's `fluid:`")
+                  allow=fluid.get("allow_density") is True or allowed("density"), switch=switch)
 
 
 def mark_allowed_density(spec: dict) -> dict:

@@ -284,11 +284,11 @@ def output_error(wins_all, theta0, cols, active, noise, estimate_offsets=True,
     lower = np.r_[np.where(is_mass, 1e-9, np.where(np.array(cols) < N_DYN, 0.0, -np.inf)),
                   np.full(n_c, -MAX_OFFSET), np.full(n_w * n_a, -np.inf)]
     upper = np.r_[np.full(p, np.inf), np.full(n_c, MAX_OFFSET), np.full(n_w * n_a, np.inf)]
-    # a coarse first pass: its weights are rough anyway
     def told(pass_name):
         if tick is None:
             return None
         return lambda cost: tick(f"output error, {pass_name}: cost {cost:.6g}")
+    # a coarse first pass: its weights are rough anyway
     x, r, _, n_eval = levenberg_marquardt(fun, jac, x0, lower, upper, max_iter, tol=1.0,
                                           on_iteration=told("coarse pass"))
     # the σ_j estimated from the smoothed log weigh the DOFs only roughly (a DVL
